@@ -1,0 +1,12 @@
+# heleshawplugin.so: the project's LAMMPS styles, loaded with `plugin load`
+# or automatically from LAMMPS_PLUGIN_PATH (files ending in plugin.so).
+add_library(heleshawplugin MODULE
+  heleshaw_plugin.cpp
+  fix_pour_uniform.cpp
+  compute_intruder_wall.cpp
+  sphere_bins.cpp)
+target_include_directories(heleshawplugin PRIVATE ${LAMMPS_HEADER_DIR})
+target_link_libraries(heleshawplugin PRIVATE LAMMPS::lammps)
+target_compile_options(heleshawplugin PRIVATE -Wall -Wextra)
+set_target_properties(heleshawplugin PROPERTIES PREFIX "" SUFFIX ".so"
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins LINK_FLAGS "-rdynamic")

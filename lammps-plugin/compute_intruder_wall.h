@@ -1,0 +1,56 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   compute intruder/wall: trajectory of a rigid intruder next to a plane
+   wall (displacements, velocities, rotation, gap, wall and grain forces,
+   contacts, at-rest flag). Part of the Hele-Shaw intruder plugin.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_COMPUTE_INTRUDER_WALL_H
+#define LMP_COMPUTE_INTRUDER_WALL_H
+
+#include "compute.h"
+
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class ComputeIntruderWall : public Compute {
+ public:
+  ComputeIntruderWall(class LAMMPS *, int, char **);
+  ~ComputeIntruderWall() override;
+  void init() override;
+  void compute_vector() override;
+
+ private:
+  int wdim;               // wall normal: 0 (x) or 1 (y)
+  int wall_face;          // -1: plane given; 0/1: box face lo/hi
+  double wall_pos;        // wall plane coordinate
+  int side;               // +1: intruder on the high side of the wall, -1: low side
+  int adim;               // axis of the cylinder: 0, 1, 2
+  double radius_given;    // < 0: measured from the atoms
+  double radius;          // used for the gap
+  double vrest, trest;    // at-rest: speed below vrest for a time trest
+  std::vector<std::string> wall_ids;    // fix wall/gran ... contacts; the first is "the wall"
+  std::vector<class Fix *> wall_fixes;
+  std::vector<class Fix *> gravity_fixes;
+  std::vector<double *> gravity_vecs;
+
+  bool first;              // release state not yet taken
+  bool first_release_given;
+  bool invoked_first_angle;
+  double xref[3];          // release centre of mass
+  double origin[3];        // reference point for the sums (limits cancellation)
+  double xprev[3];
+  tagint tracer;           // atom whose direction from the axis gives the angle
+  double angle_prev_raw, angle;
+  double rest_since;       // time the speed first fell below vrest (-1: moving)
+  double masstotal;
+
+  void take_release_state();
+  double raw_angle(const double d[3]) const;
+  double count_touching();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,45 @@
+/* ----------------------------------------------------------------------
+   Registration of the Hele-Shaw intruder plugin's styles with LAMMPS,
+   after LAMMPS's examples/plugins. Loaded by `plugin load heleshawplugin.so`
+   or automatically from a directory in LAMMPS_PLUGIN_PATH.
+------------------------------------------------------------------------- */
+
+#include "lammpsplugin.h"
+#include "version.h"
+
+#include "compute_intruder_wall.h"
+#include "fix_pour_uniform.h"
+
+using namespace LAMMPS_NS;
+
+static Fix *pour_uniform_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixPourUniform(lmp, argc, argv);
+}
+
+static Compute *intruder_wall_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new ComputeIntruderWall(lmp, argc, argv);
+}
+
+extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
+{
+  lammpsplugin_t plugin;
+  auto register_plugin = (lammpsplugin_regfunc) regfunc;
+
+  plugin.version = LAMMPS_VERSION;
+  plugin.author = "Hele-Shaw intruder project";
+  plugin.handle = handle;
+
+  plugin.style = "fix";
+  plugin.name = "pour/uniform";
+  plugin.info = "batch pour of uniform-radius grains above the free surface, KE stop";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &pour_uniform_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "compute";
+  plugin.name = "intruder/wall";
+  plugin.info = "rigid intruder next to a wall: displacements, rotation, gap, forces";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &intruder_wall_creator;
+  (*register_plugin)(&plugin, lmp);
+}

@@ -1,0 +1,66 @@
+// In-process LAMMPS for the tests: one instance per test, the project's
+// plugin loaded, commands run one by one, errors caught as exceptions.
+#ifndef HELESHAW_LAMMPS_FIXTURE_H
+#define HELESHAW_LAMMPS_FIXTURE_H
+
+#include "atom.h"
+#include "domain.h"
+#include "exceptions.h"
+#include "input.h"
+#include "lammps.h"
+#include "library.h"
+#include "modify.h"
+#include "update.h"
+#include "variable.h"
+
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <string>
+#include <vector>
+
+class LammpsTest : public ::testing::Test {
+ protected:
+  LAMMPS_NS::LAMMPS *lmp = nullptr;
+
+  void SetUp() override { lmp = make(MPI_COMM_WORLD); }
+  void TearDown() override { delete lmp; }
+
+  static LAMMPS_NS::LAMMPS *make(MPI_Comm comm)
+  {
+    std::vector<const char *> args = {"tests", "-log", "none", "-screen", "none", "-nocite"};
+    auto l = new LAMMPS_NS::LAMMPS(static_cast<int>(args.size()), const_cast<char **>(args.data()), comm);
+    l->input->one(std::string("plugin load ") + HELESHAW_PLUGIN);
+    return l;
+  }
+
+  void cmd(const std::string &line) { lmp->input->one(line); }
+  void cmds(const std::vector<std::string> &lines)
+  {
+    for (const auto &l : lines) cmd(l);
+  }
+  // an equal-style expression, evaluated now (same value on every rank)
+  double evaluate(const std::string &expr) { return lmp->input->variable->compute_equal(expr); }
+
+  // per-atom data of all atoms ordered by ID 1..N (needs atom_modify map)
+  std::vector<double> gather(const char *name, int count)
+  {
+    const auto natoms = static_cast<size_t>(lammps_get_natoms(lmp));
+    std::vector<double> data(natoms * count);
+    lammps_gather_atoms(lmp, name, 1, count, data.data());
+    return data;
+  }
+};
+
+// The LAMMPS error message of running `lines`, or "" if they ran.
+inline std::string error_of(LAMMPS_NS::LAMMPS *lmp, const std::vector<std::string> &lines)
+{
+  try {
+    for (const auto &l : lines) lmp->input->one(l);
+  } catch (LAMMPS_NS::LAMMPSException &e) {
+    return e.what();
+  }
+  return "";
+}
+
+#endif
