@@ -193,6 +193,40 @@ ComputeIntruderWall::~ComputeIntruderWall()
 
 void ComputeIntruderWall::init()
 {
+  wall_fixes.clear();
+  for (const auto &wid : wall_ids) {
+    auto fix = modify->get_fix_by_id(wid);
+    if (!fix) error->all(FLERR, "Compute intruder/wall walls: no fix with ID {}", wid);
+    if (!utils::strmatch(fix->style, "^wall/gran"))
+      error->all(FLERR, "Compute intruder/wall walls: fix {} is {}, not wall/gran", wid, fix->style);
+    if (!fix->peratom_flag || fix->size_peratom_cols < 4)
+      error->all(FLERR, "Compute intruder/wall walls: fix {} needs the keyword contacts", wid);
+    wall_fixes.push_back(fix);
+  }
+  gravity_fixes.clear();
+  gravity_vecs.clear();
+  for (auto fix : modify->get_fix_by_style("^gravity")) {
+    // gvec: the acceleration the fix applies (kept current by the fix)
+    int dim;
+    gravity_fixes.push_back(fix);
+    gravity_vecs.push_back(static_cast<double *>(fix->extract("gvec", dim)));
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+double ComputeIntruderWall::raw_angle(const double d[3]) const
+{
+  // in the plane normal to the axis, (b, c) = the next two axes cyclically:
+  // a right-handed turn by t about +axis takes +b towards +c
+  const int b = (adim + 1) % 3, c = (adim + 2) % 3;
+  return atan2(d[c], d[b]);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void ComputeIntruderWall::check_rigid_body()
+{
   // the group must be exactly one rigid body
   Fix *rigid = nullptr;
   for (auto fix : modify->get_fix_list())
@@ -226,40 +260,15 @@ void ComputeIntruderWall::init()
     error->all(FLERR, "Compute intruder/wall group {} spans more than one rigid body",
                group->names[igroup]);
 
-  wall_fixes.clear();
-  for (const auto &wid : wall_ids) {
-    auto fix = modify->get_fix_by_id(wid);
-    if (!fix) error->all(FLERR, "Compute intruder/wall walls: no fix with ID {}", wid);
-    if (!utils::strmatch(fix->style, "^wall/gran"))
-      error->all(FLERR, "Compute intruder/wall walls: fix {} is {}, not wall/gran", wid, fix->style);
-    if (!fix->peratom_flag || fix->size_peratom_cols < 4)
-      error->all(FLERR, "Compute intruder/wall walls: fix {} needs the keyword contacts", wid);
-    wall_fixes.push_back(fix);
-  }
-  gravity_fixes.clear();
-  gravity_vecs.clear();
-  for (auto fix : modify->get_fix_by_style("^gravity")) {
-    // gvec: the acceleration the fix applies (kept current by the fix)
-    int dim;
-    gravity_fixes.push_back(fix);
-    gravity_vecs.push_back(static_cast<double *>(fix->extract("gvec", dim)));
-  }
-}
-
-/* ---------------------------------------------------------------------- */
-
-double ComputeIntruderWall::raw_angle(const double d[3]) const
-{
-  // in the plane normal to the axis, (b, c) = the next two axes cyclically:
-  // a right-handed turn by t about +axis takes +b towards +c
-  const int b = (adim + 1) % 3, c = (adim + 2) % 3;
-  return atan2(d[c], d[b]);
 }
 
 /* ---------------------------------------------------------------------- */
 
 void ComputeIntruderWall::take_release_state()
 {
+  // fix rigid shares its atom-to-body map only once it is set up: check here
+  check_rigid_body();
+
   double **x = atom->x;
   double *rad = atom->radius;
   imageint *image = atom->image;

@@ -47,6 +47,7 @@ class ComputeIntruderWall : public Compute {
   double masstotal;
 
   void take_release_state();
+  void check_rigid_body();
   double raw_angle(const double d[3]) const;
   double count_touching();
 };

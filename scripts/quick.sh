@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The main job, from a fresh Debian 12 machine: set-up, then the quick scene:
+# pour a bed (8000 grains, E = 5 MPa), release the intruder into it, and plot
+# its trajectory. Output in run-quick/ (or the directory given).
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+out=$(mkdir -p "${1:-$here/run-quick}" && cd "${1:-$here/run-quick}" && pwd)
+"$here/scripts/setup.sh"
+. "$here/build/env.sh"
+ranks=${RANKS:-1}
+run() { if [ "$ranks" -gt 1 ]; then mpirun --allow-run-as-root -np "$ranks" lmp "$@"; else lmp "$@"; fi; }
+cd "$here/inputs"
+[ -f "$out/bed.restart" ] || run -in in.pour -var scale quick -var out "$out" -log "$out/log.pour"
+run -in in.release -var bed "$out" -var scale quick -var maxtime "${MAXTIME:-0.5}" -log "$out/log.release"
+"$HELESHAW_PYTHON" "$here/analysis/plot_trajectory.py" "$out/trajectory.dat" -o "$out/trajectory.png"
+echo "quick scene done: $out/trajectory.dat, $out/trajectory.png"
