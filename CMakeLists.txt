@@ -18,6 +18,9 @@ set(LAMMPS_CACHE_DIR "" CACHE PATH "Where the LAMMPS build is cached (default ~/
 
 find_package(MPI REQUIRED COMPONENTS C CXX)
 include(cmake/PinnedLammps.cmake)
+lammps_provide()
+find_package(LAMMPS CONFIG REQUIRED PATHS "${LAMMPS_PREFIX}" NO_DEFAULT_PATH)
+message(STATUS "LAMMPS ${LAMMPS_VERSION_STRING}: ${LAMMPS_LMP}")
 
 add_subdirectory(lammps-plugin)
 

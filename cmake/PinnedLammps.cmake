@@ -215,6 +215,3 @@ function(lammps_provide)
   set(LAMMPS_VERSION_STRING "${version}" PARENT_SCOPE)
 endfunction()
 
-lammps_provide()
-find_package(LAMMPS CONFIG REQUIRED PATHS "${LAMMPS_PREFIX}" NO_DEFAULT_PATH)
-message(STATUS "LAMMPS ${LAMMPS_VERSION_STRING}: ${LAMMPS_LMP}")

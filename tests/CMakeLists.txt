@@ -19,3 +19,48 @@ function(heleshaw_gtest name)
 endfunction()
 
 heleshaw_gtest(test_pour_uniform)
+heleshaw_gtest(test_intruder_wall)
+
+# 2 ranks against 1: one executable under mpirun, a second LAMMPS on MPI_COMM_SELF
+add_executable(test_parallel test_parallel.cpp mpi_main.cpp)
+target_include_directories(test_parallel PRIVATE ${LAMMPS_HEADER_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_parallel PRIVATE LAMMPS::lammps GTest::gtest MPI::MPI_CXX)
+target_compile_definitions(test_parallel PRIVATE HELESHAW_PLUGIN="$<TARGET_FILE:heleshawplugin>")
+add_dependencies(test_parallel heleshawplugin)
+add_test(NAME mpi2.parallel_equals_serial
+  COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
+          $<TARGET_FILE:test_parallel> ${MPIEXEC_POSTFLAGS})
+set_tests_properties(mpi2.parallel_equals_serial PROPERTIES ENVIRONMENT "${MPI_TEST_ENV}"
+  PROCESSORS 2 TIMEOUT 600)
+
+# The decks, through the same `lmp` wrapper a user runs: the quick preset's
+# pour, then a short release into that bed.
+set(DECK_OUT ${PROJECT_BINARY_DIR}/deck-tests)
+add_test(NAME deck.pour_quick
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
+          ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/quick pour -var scale quick -var seed 3)
+set_tests_properties(deck.pour_quick PROPERTIES FIXTURES_SETUP quick_bed TIMEOUT 1500)
+add_test(NAME deck.release_quick
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
+          ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/quick release -var scale quick -var maxtime 0.02)
+set_tests_properties(deck.release_quick PROPERTIES FIXTURES_REQUIRED quick_bed TIMEOUT 1500)
+
+# `lmp -h` after the set-up lists the plugin's styles
+add_test(NAME setup.lmp_help_lists_plugin_styles COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -h)
+set_tests_properties(setup.lmp_help_lists_plugin_styles PROPERTIES
+  PASS_REGULAR_EXPRESSION "fix style plugin pour/uniform.*compute style plugin intruder/wall")
+
+# A decks' missing plugin gives a message that says how to load it
+add_test(NAME setup.deck_without_plugin_says_how_to_load_it
+  COMMAND ${CMAKE_COMMAND} -E env --unset=LAMMPS_PLUGIN_PATH LD_LIBRARY_PATH=${LAMMPS_PREFIX}/lib
+          ${LAMMPS_LMP} -in in.pour -log none
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
+set_tests_properties(setup.deck_without_plugin_says_how_to_load_it PROPERTIES
+  PASS_REGULAR_EXPRESSION "plugin.*is missing: load the plugin")
+
+# A tarball with the wrong checksum is refused with a clear message
+add_test(NAME setup.wrong_checksum_is_refused
+  COMMAND ${CMAKE_COMMAND} -DTARBALL=${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh
+          -P ${PROJECT_SOURCE_DIR}/cmake/check-tarball.cmake)
+set_tests_properties(setup.wrong_checksum_is_refused PROPERTIES
+  PASS_REGULAR_EXPRESSION "LAMMPS tarball checksum mismatch.*expected sha256 3671165b")

@@ -13,19 +13,19 @@
 #include "update.h"
 #include "variable.h"
 
+#include "lammpsplugin.h"
+
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <cstring>
 #include <string>
 #include <vector>
 
 class LammpsTest : public ::testing::Test {
- protected:
-  LAMMPS_NS::LAMMPS *lmp = nullptr;
-
-  void SetUp() override { lmp = make(MPI_COMM_WORLD); }
-  void TearDown() override { delete lmp; }
-
+ public:
+  // a LAMMPS instance on comm with the plugin loaded, output off
   static LAMMPS_NS::LAMMPS *make(MPI_Comm comm)
   {
     std::vector<const char *> args = {"tests", "-log", "none", "-screen", "none", "-nocite"};
@@ -33,6 +33,34 @@ class LammpsTest : public ::testing::Test {
     l->input->one(std::string("plugin load ") + HELESHAW_PLUGIN);
     return l;
   }
+
+  // A second instance alive at the same time as one made by make(): LAMMPS
+  // keeps one global plugin list, so `plugin load` would skip styles already
+  // loaded; register them into this instance's style maps instead.
+  static LAMMPS_NS::LAMMPS *make_second(MPI_Comm comm)
+  {
+    std::vector<const char *> args = {"tests", "-log", "none", "-screen", "none", "-nocite"};
+    auto l = new LAMMPS_NS::LAMMPS(static_cast<int>(args.size()), const_cast<char **>(args.data()), comm);
+    void *dso = dlopen(HELESHAW_PLUGIN, RTLD_NOW | RTLD_GLOBAL);
+    auto init = reinterpret_cast<void (*)(void *, void *, void *)>(dlsym(dso, "lammpsplugin_init"));
+    init(l, dso, reinterpret_cast<void *>(&register_here));
+    return l;
+  }
+
+ protected:
+  LAMMPS_NS::LAMMPS *lmp = nullptr;
+
+  static void register_here(lammpsplugin_t *p, void *ptr)
+  {
+    auto l = static_cast<LAMMPS_NS::LAMMPS *>(ptr);
+    if (strcmp(p->style, "fix") == 0)
+      (*l->modify->fix_map)[p->name] = (LAMMPS_NS::Modify::FixCreator) p->creator.v2;
+    else if (strcmp(p->style, "compute") == 0)
+      (*l->modify->compute_map)[p->name] = (LAMMPS_NS::Modify::ComputeCreator) p->creator.v2;
+  }
+
+  void SetUp() override { lmp = make(MPI_COMM_WORLD); }
+  void TearDown() override { delete lmp; }
 
   void cmd(const std::string &line) { lmp->input->one(line); }
   void cmds(const std::vector<std::string> &lines)

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Run a deck through the project's lmp wrapper and check what it must leave.
+# usage: deck_test.sh LMP INPUTS_DIR OUT_DIR pour|release [-var ...]
+set -euo pipefail
+lmp=$1 inputs=$2 out=$3 what=$4
+shift 4
+mkdir -p "$out"
+cd "$inputs"
+case $what in
+  pour)
+    rm -f "$out/bed.restart" "$out/bed.summary"
+    "$lmp" -in in.pour -var out "$out" -log "$out/log.pour" "$@" > /dev/null
+    test -s "$out/bed.restart" || { echo "FAIL: no bed.restart"; exit 1; }
+    grep -E "^BED grains [0-9]+ height 0\.[0-9]+ m packing 0\.[0-9]+ ke [0-9.e+-]+ J walltime" "$out/bed.summary" \
+      || { echo "FAIL: bad bed.summary"; cat "$out/bed.summary"; exit 1; }
+    grep -q "lammps 20250204" "$out/bed.summary" || { echo "FAIL: no LAMMPS version in summary"; exit 1; }
+    ;;
+  release)
+    rm -f "$out/trajectory.dat" "$out/release.summary"
+    "$lmp" -in in.release -var bed "$out" -log "$out/log.release" "$@" > /dev/null
+    test -s "$out/trajectory.dat" || { echo "FAIL: no trajectory.dat"; exit 1; }
+    grep -q "^# lammps 20250204 commit [0-9a-f]" "$out/trajectory.dat" || { echo "FAIL: no provenance header"; exit 1; }
+    rows=$(grep -vc "^#" "$out/trajectory.dat")
+    [ "$rows" -ge 5 ] || { echo "FAIL: only $rows trajectory rows"; exit 1; }
+    # 20 columns in every row
+    awk '!/^#/ && NF != 20 {bad=1} END {exit bad}' "$out/trajectory.dat" || { echo "FAIL: ragged rows"; exit 1; }
+    cat "$out/release.summary"
+    ;;
+  *) echo "unknown deck $what"; exit 2 ;;
+esac
+echo "deck $what: ok"

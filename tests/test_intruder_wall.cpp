@@ -1,0 +1,217 @@
+// compute intruder/wall against LAMMPS's own group functions, on bodies moved
+// by known amounts, in free fall, and with bad input. LAMMPS runs in-process.
+
+#include "lammps_fixture.h"
+
+#include <cmath>
+
+namespace {
+
+constexpr double R = 0.0045, HALF = 0.003;    // sites up to R - 0.5 mm from the axis    // a small shell cylinder, axis y
+constexpr double CX = 0.0101, CY = 0.01, CZ = 0.03;
+constexpr double DT = 1.0e-6;
+const std::string CONTACT =
+    "hertz/material 5e6 0.1 0.2857 tangential mindlin NULL 1.0 0.5 damping coeff_restitution";
+
+// full precision: std::to_string keeps only 6 decimals
+std::string num(double v)
+{
+  char buf[32];
+  snprintf(buf, sizeof(buf), "%.17g", v);
+  return buf;
+}
+
+class IntruderTest : public LammpsTest {
+ protected:
+  // a box with a left wall at x = 0, a cylindrical shell body of 0.5 mm
+  // spheres (type 2) whose side is 0.1 mm from the wall
+  void scene(bool rigid = true)
+  {
+    cmds({"units si", "atom_style sphere", "boundary f f f", "atom_modify map array",
+          "comm_modify vel yes", "region box block 0 0.04 0 0.02 0 0.06 units box",
+          "create_box 2 box", "neighbor 0.0005 bin",
+          "neigh_modify delay 0 every 1 check yes exclude type 2 2", "pair_style granular",
+          "pair_coeff * * " + CONTACT, "lattice sc 0.001 origin 0.1 0.0 0.0",
+          "region outer cylinder y " + num(CX) + " " + num(CZ) + " " +
+              num(R - 0.0005 + 1e-9) + " " + num(CY - HALF) + " " +
+              num(CY + HALF) + " units box",
+          "region inner cylinder y " + num(CX) + " " + num(CZ) + " " +
+              num(R - 0.0015 + 1e-9) + " " + num(CY - HALF) + " " +
+              num(CY + HALF) + " units box side out",
+          "region shell intersect 2 outer inner", "create_atoms 2 region shell",
+          "group intruder type 2", "set group intruder diameter 0.001",
+          "set group intruder mass 1.0e-4", "timestep " + num(DT),
+          "thermo_style custom step", "compute_modify thermo_temp extra/dof 0"});
+    if (rigid) cmd("fix body intruder rigid single");
+  }
+  double c(int i) { return evaluate("c_intr[" + num(i) + "]"); }
+};
+
+// Sums of a few thousand terms: round-off ~1e-15 relative; 1e-12 leaves room.
+constexpr double TIGHT = 1.0e-12;
+
+TEST_F(IntruderTest, AgreesWithLammpsGroupFunctions)
+{
+  scene();
+  cmds({"fix gravity all gravity 9.81 vector 0 0 -1",
+        "velocity intruder set 0.01 0 -0.02", "compute intr intruder intruder/wall wall xlo axis y",
+        "thermo_style custom step c_intr[1]", "run 200", "variable dummy equal c_intr[1]", "run 0"});
+  EXPECT_NEAR(c(1), evaluate("xcm(intruder,x)"), TIGHT);
+  EXPECT_NEAR(c(2), evaluate("xcm(intruder,y)"), TIGHT);
+  EXPECT_NEAR(c(3), evaluate("xcm(intruder,z)"), TIGHT);
+  EXPECT_NEAR(c(6), evaluate("vcm(intruder,x)"), TIGHT);
+  EXPECT_NEAR(c(8), evaluate("vcm(intruder,z)"), TIGHT);
+  EXPECT_NEAR(c(10), evaluate("omega(intruder,y)"), TIGHT);
+  // no grains, no walls: the grain force is what is left of the total force
+  // once gravity is taken off, i.e. zero to round-off of M g
+  const double mg = evaluate("mass(intruder)") * 9.81;
+  EXPECT_NEAR(c(15), 0.0, TIGHT * mg);
+  EXPECT_NEAR(c(17), 0.0, TIGHT * mg);
+  EXPECT_NEAR(evaluate("fcm(intruder,z)"), -mg, TIGHT * mg);
+}
+
+TEST_F(IntruderTest, DisplacementAngleAndGapExactForKnownMoves)
+{
+  scene();
+  cmd("compute intr intruder intruder/wall wall xlo axis y radius " + num(R));
+  cmds({"thermo_style custom step c_intr[1]", "run 0"});
+  const double gap0 = c(11);
+  EXPECT_NEAR(gap0, CX - R, 1e-12);    // COM on the lattice-symmetric centre
+  EXPECT_NEAR(c(4), 0.0, TIGHT);
+  EXPECT_NEAR(c(5), 0.0, TIGHT);
+  EXPECT_NEAR(c(9), 0.0, TIGHT);
+
+  // 3 mm away from the wall and 2 mm down: +3 mm horizontal, +2 mm penetration
+  cmds({"displace_atoms intruder move 0.003 0 -0.002 units box", "run 0"});
+  EXPECT_NEAR(c(4), 0.003, TIGHT);
+  EXPECT_NEAR(c(5), 0.002, TIGHT);
+  EXPECT_NEAR(c(11), gap0 + 0.003, TIGHT);
+
+  // a right-handed turn about +y, four times 100 degrees: 400 degrees unwrapped
+  for (int k = 1; k <= 4; k++) {
+    cmds({"variable px equal xcm(intruder,x)", "variable pz equal xcm(intruder,z)",
+          "displace_atoms intruder rotate ${px} 0.01 ${pz} 0 1 0 100 units box", "run 0"});
+    EXPECT_NEAR(c(9), k * 100.0 * M_PI / 180.0, 1e-9) << "after turn " << k;
+  }
+  // and back the other way by 50 degrees
+  cmds({"displace_atoms intruder rotate ${px} 0.01 ${pz} 0 1 0 -50 units box", "run 0"});
+  EXPECT_NEAR(c(9), 350.0 * M_PI / 180.0, 1e-9);
+  // rotation about the centre of mass leaves the displacement alone
+  EXPECT_NEAR(c(4), 0.003, 1e-12);
+  EXPECT_NEAR(c(5), 0.002, 1e-12);
+}
+
+TEST_F(IntruderTest, WallOnTheHighSideCountsAwayFromIt)
+{
+  scene();
+  cmd("compute intr intruder intruder/wall wall x 0.04 axis y radius " + num(R));
+  cmds({"thermo_style custom step c_intr[1]", "run 0"});
+  EXPECT_NEAR(c(11), 0.04 - CX - R, 1e-12);
+  cmds({"displace_atoms intruder move -0.002 0 0 units box", "run 0"});
+  EXPECT_NEAR(c(4), 0.002, TIGHT);    // moved towards -x: away from the wall at x = 0.04
+}
+
+// Free fall: z(t) = z0 - g t^2 / 2. Constant acceleration is integrated
+// exactly but for fix rigid's half-kick start, an offset of g dt t in z
+// (2e-7 m here, 1e-4 of the 2 mm fall); any wrong force would show at once.
+TEST_F(IntruderTest, FreeFallBeforeAnyContact)
+{
+  scene();
+  cmds({"fix gravity all gravity 9.81 vector 0 0 -1",
+        "compute intr intruder intruder/wall wall xlo axis y",
+        "thermo_style custom step c_intr[5]", "thermo 20000", "run 20000"});
+  const double t = 20000 * DT;
+  // fix rigid starts its velocity half a kick (g dt / 2) behind velocity
+  // Verlet's; otherwise constant acceleration is integrated exactly
+  EXPECT_NEAR(c(5), 0.5 * 9.81 * t * t, 9.81 * DT * t);
+  EXPECT_NEAR(c(8), -9.81 * t, 9.81 * DT);
+  EXPECT_NEAR(c(4), 0.0, 1e-12);
+  EXPECT_EQ(c(18), 0.0);
+}
+
+TEST_F(IntruderTest, WallForceAndContactsAreCounted)
+{
+  scene();
+  // the body pressed 0.05 mm into the left wall, and one grain pressed onto its top
+  cmds({"fix wall_left all wall/gran granular " + CONTACT + " xplane 0 NULL contacts",
+        "displace_atoms intruder move " + num(-(CX - R + 5e-5)) + " 0 0 units box",
+        "create_atoms 1 single " + num(R - 5e-5) + " 0.01 0.03545 units box",
+        "set type 1 diameter 0.002", "set type 1 density 14", "group grains type 1",
+        "fix integrate grains nve/sphere",
+        "compute wf all reduce sum f_wall_left[2] f_wall_left[3] f_wall_left[4]",
+        "compute intr intruder intruder/wall wall xlo axis y walls wall_left",
+        "thermo_style custom step c_intr[1]", "run 0"});
+  EXPECT_GT(c(12), 0.0);    // the wall pushes the body towards +x
+  // the only wall contacts are the body's: the grain is far from the wall
+  EXPECT_NEAR(c(12), evaluate("c_wf[1]"), TIGHT * std::fabs(c(12)));
+  EXPECT_EQ(c(18), 1.0);    // one grain touches the body
+  EXPECT_LT(c(17), 0.0);    // and pushes it down
+  // the grain force equals minus the force on the grain (Newton's third law)
+  EXPECT_NEAR(c(17), -evaluate("fcm(grains,z)"), 1e-9 * std::fabs(c(17)));
+  // total force = wall + grains (no gravity here)
+  EXPECT_NEAR(evaluate("fcm(intruder,x)"), c(12) + c(15), 1e-12);
+}
+
+TEST_F(IntruderTest, AtRestFlagNeedsTheWholeWindow)
+{
+  scene();
+  cmds({"compute intr intruder intruder/wall wall xlo axis y rest 1e-3 0.001",
+        "thermo_style custom step c_intr[19]", "thermo 100", "run 500"});
+  EXPECT_EQ(c(19), 0.0);    // at rest for 0.5 ms of the 1 ms window
+  cmd("run 600");
+  EXPECT_EQ(c(19), 1.0);
+  // set moving (fix rigid takes its velocity from its own state, not from `velocity`)
+  cmds({"fix gravity all gravity 9.81 vector 0 0 -1", "run 200"});
+  EXPECT_EQ(c(19), 0.0);
+}
+
+struct Bad {
+  const char *args;
+  const char *expect;
+};
+
+void PrintTo(const Bad &b, std::ostream *os)
+{
+  *os << '"' << b.args << '"';
+}
+
+class IntruderBadInput : public IntruderTest, public ::testing::WithParamInterface<Bad> {};
+
+TEST_P(IntruderBadInput, GivesAClearError)
+{
+  scene();
+  cmds({"fix nocontacts all wall/gran granular " + CONTACT + " zplane 0 NULL",
+        "group nobody type 1"});
+  auto msg = error_of(lmp, {std::string("compute intr ") + GetParam().args,
+                            "thermo_style custom step c_intr[1]", "run 0"});
+  EXPECT_NE(msg.find(GetParam().expect), std::string::npos)
+      << "args: " << GetParam().args << "\nmessage: " << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Keywords, IntruderBadInput,
+    ::testing::Values(
+        Bad{"intruder intruder/wall axis y", "requires keyword wall"},
+        Bad{"intruder intruder/wall wall xlo", "requires keyword axis"},
+        Bad{"intruder intruder/wall wall zlo axis y", "wall must be xlo, xhi, ylo, yhi, x POS or y POS"},
+        Bad{"intruder intruder/wall wall xlo axis x", "axis must lie in the wall plane"},
+        Bad{"intruder intruder/wall wall xlo axis q", "axis must be x, y or z"},
+        Bad{"nobody intruder/wall wall xlo axis y", "group nobody is empty"},
+        Bad{"intruder intruder/wall wall xlo axis y radius -1", "radius must be > 0"},
+        Bad{"intruder intruder/wall wall xlo axis y walls nosuchfix", "no fix with ID nosuchfix"},
+        Bad{"intruder intruder/wall wall xlo axis y walls body", "is rigid, not wall/gran"},
+        Bad{"intruder intruder/wall wall xlo axis y walls nocontacts", "needs the keyword contacts"},
+        Bad{"intruder intruder/wall wall xlo axis y rest 0 1", "rest: need vrest > 0"},
+        Bad{"intruder intruder/wall wall xlo axis y frobnicate", "Unknown compute intruder/wall keyword"}),
+    [](const ::testing::TestParamInfo<Bad> &info) { return "case" + num(info.index); });
+
+TEST_F(IntruderTest, GroupThatIsNoRigidBodyIsRefused)
+{
+  scene(false);
+  cmds({"fix integrate intruder nve/sphere"});
+  auto msg = error_of(lmp, {"compute intr intruder intruder/wall wall xlo axis y",
+                            "thermo_style custom step c_intr[1]", "run 0"});
+  EXPECT_NE(msg.find("is not a rigid body"), std::string::npos) << msg;
+}
+
+}    // namespace

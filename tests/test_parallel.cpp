@@ -1,0 +1,135 @@
+// Run under mpirun with 2 ranks: the same scene on all ranks (MPI_COMM_WORLD)
+// and on one rank (MPI_COMM_SELF, a second LAMMPS instance in each process)
+// must give the same grains and the same intruder trajectory.
+
+#include "lammps_fixture.h"
+
+#include "domain.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace {
+
+const std::string CONTACT =
+    "hertz/material 5e6 0.1 0.2857 tangential mindlin NULL 1.0 0.5 damping coeff_restitution";
+
+std::string num(double v)
+{
+  char buf[32];
+  snprintf(buf, sizeof(buf), "%.17g", v);
+  return buf;
+}
+
+void run(LAMMPS_NS::LAMMPS *l, const std::vector<std::string> &lines)
+{
+  for (const auto &s : lines) l->input->one(s);
+}
+
+std::vector<double> gather(LAMMPS_NS::LAMMPS *l, const char *name, int count)
+{
+  std::vector<double> d(static_cast<size_t>(lammps_get_natoms(l)) * count);
+  lammps_gather_atoms(l, name, 1, count, d.data());
+  return d;
+}
+
+std::vector<std::string> cell(double w, double g, double h)
+{
+  return {"units si", "atom_style sphere", "boundary f f f", "atom_modify map array",
+          "comm_modify vel yes", "processors * 1 1",
+          "region cell block 0 " + num(w) + " 0 " + num(g) + " 0 " + num(h) + " units box",
+          "create_box 2 cell", "neighbor 0.001 bin", "neigh_modify delay 0 every 1 check yes exclude type 2 2",
+          "pair_style granular", "pair_coeff * * " + CONTACT,
+          "fix wx all wall/gran granular " + CONTACT + " xplane 0 " + num(w) + " contacts",
+          "fix wy all wall/gran granular " + CONTACT + " yplane 0 " + num(g),
+          "fix wz all wall/gran granular " + CONTACT + " zplane 0 NULL",
+          "fix gravity all gravity 9.81 vector 0 0 -1", "timestep 2e-6"};
+}
+
+class Parallel : public ::testing::Test {
+ protected:
+  LAMMPS_NS::LAMMPS *all = nullptr, *one = nullptr;
+  void SetUp() override
+  {
+    int n;
+    MPI_Comm_size(MPI_COMM_WORLD, &n);
+    if (n < 2) GTEST_SKIP() << "needs mpirun -np 2 (or more)";
+    all = LammpsTest::make(MPI_COMM_WORLD);
+    one = LammpsTest::make_second(MPI_COMM_SELF);
+  }
+  void TearDown() override
+  {
+    delete all;
+    delete one;
+  }
+};
+
+TEST_F(Parallel, PourInsertsTheSameGrainsOnOneAndTwoRanks)
+{
+  // four batches, none landed yet (a 3 cm fall takes 40000 steps here), so
+  // positions agree to round-off, not just statistically
+  std::vector<std::string> deck = cell(0.08, 0.02, 0.2);
+  deck.insert(deck.end(),
+              {"fix integrate all nve/sphere", "region zone block 0 0.08 0 0.02 0 0.2 units box",
+               "fix pour all pour/uniform 400 1 11 radius 0.001 0.00325 density 14 region zone "
+               "count 100 every 10000 clear no",
+               "run 30001"});
+  run(all, deck);
+  run(one, deck);
+  // (a grain with no free place in 100 tries waits for a later batch)
+  ASSERT_GT(lammps_get_natoms(one), 300);
+  ASSERT_EQ(lammps_get_natoms(all), lammps_get_natoms(one));
+  // grains were created on both ranks: each owns some
+  int nlocal = all->atom->nlocal, nmin;
+  MPI_Allreduce(&nlocal, &nmin, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  EXPECT_GT(nmin, 0);
+  auto ra = gather(all, "radius", 1), r1 = gather(one, "radius", 1);
+  auto xa = gather(all, "x", 3), x1 = gather(one, "x", 3);
+  for (size_t i = 0; i < ra.size(); i++) EXPECT_EQ(ra[i], r1[i]) << "grain " << i + 1;
+  double dmax = 0.0;
+  for (size_t i = 0; i < xa.size(); i++) dmax = std::max(dmax, std::fabs(xa[i] - x1[i]));
+  EXPECT_LT(dmax, 1e-12) << "positions differ by " << dmax;
+}
+
+TEST_F(Parallel, IntruderTrajectoryIsTheSameOnOneAndTwoRanks)
+{
+  // a shell cylinder dropped onto a layer of grains that straddles the
+  // rank boundary; the body itself spans both ranks
+  std::vector<std::string> deck = cell(0.04, 0.02, 0.06);
+  deck.insert(deck.end(),
+              {"lattice sc 0.0025 origin 0.5 0.5 0.5",
+               "region layer block 0.0 0.04 0.0 0.02 0.0 0.0075 units box",
+               "create_atoms 1 region layer", "set type 1 diameter 0.0024",
+               "set type 1 density 14", "group grains type 1",
+               "fix integrate grains nve/sphere",
+               "lattice sc 0.001 origin 0.0 0.0 0.0",
+               "region outer cylinder y 0.0183 0.014 0.0050000001 0.007 0.013 units box",
+               "region inner cylinder y 0.0183 0.014 0.0040000001 0.007 0.013 units box side out",
+               "region shell intersect 2 outer inner", "create_atoms 2 region shell",
+               "group intruder type 2", "set group intruder diameter 0.001",
+               "set group intruder mass 2.0e-5", "fix body intruder rigid single",
+               "compute intr intruder intruder/wall wall xlo axis y radius 0.0055 walls wx",
+               "compute_modify thermo_temp extra/dof 0",
+               "thermo_style custom step c_intr[1] c_intr[5] c_intr[9] c_intr[18]",
+               "thermo 500", "run 12000"});
+  run(all, deck);
+  run(one, deck);
+  auto get = [](LAMMPS_NS::LAMMPS *l, int i) {
+    return l->input->variable->compute_equal("c_intr[" + std::to_string(i) + "]");
+  };
+  // by now the body has hit the grains (contacts), so forces enter the test
+  EXPECT_GT(get(one, 5), 0.001);
+  EXPECT_GT(get(one, 18) + std::fabs(get(one, 17)), 0.0);
+  // Sums in another order: round-off of 1e-16 grows through a few thousand
+  // contact steps. Kinematics (1-11) agree to 1e-8 relative. Forces (12-17)
+  // are Hertzian, F ~ overlap^1.5: a position difference dx changes them by
+  // 1.5 dx / overlap, and overlaps are ~1e-6 m, so 1e-6 relative. Any real
+  // difference (a contact or grain counted twice or missed) is far larger.
+  for (int i = 1; i <= 19; i++) {
+    const double a = get(all, i), b = get(one, i);
+    const double rel = (i >= 12 && i <= 17) ? 1e-6 : 1e-8;
+    EXPECT_NEAR(a, b, rel * std::max(1.0, std::fabs(b))) << "value " << i << ": " << a << " " << b;
+  }
+}
+
+}    // namespace
