@@ -19,9 +19,22 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
+
+// Soft grains (E = 5 MPa) so that the tests run in seconds; otherwise the paper's contact.
+const std::string CONTACT =
+    "hertz/material 5e6 0.1 0.2857 tangential mindlin NULL 1.0 0.5 damping coeff_restitution";
+
+// a number at full precision for an input line (std::to_string keeps 6 decimals)
+inline std::string num(double v)
+{
+  char buf[32];
+  snprintf(buf, sizeof(buf), "%.17g", v);
+  return buf;
+}
 
 class LammpsTest : public ::testing::Test {
  public:

@@ -10,16 +10,6 @@ namespace {
 constexpr double R = 0.0045, HALF = 0.003;    // sites up to R - 0.5 mm from the axis    // a small shell cylinder, axis y
 constexpr double CX = 0.0101, CY = 0.01, CZ = 0.03;
 constexpr double DT = 1.0e-6;
-const std::string CONTACT =
-    "hertz/material 5e6 0.1 0.2857 tangential mindlin NULL 1.0 0.5 damping coeff_restitution";
-
-// full precision: std::to_string keeps only 6 decimals
-std::string num(double v)
-{
-  char buf[32];
-  snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
-}
 
 class IntruderTest : public LammpsTest {
  protected:

@@ -11,15 +11,6 @@
 
 namespace {
 
-const std::string CONTACT =
-    "hertz/material 5e6 0.1 0.2857 tangential mindlin NULL 1.0 0.5 damping coeff_restitution";
-
-std::string num(double v)
-{
-  char buf[32];
-  snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
-}
 
 void run(LAMMPS_NS::LAMMPS *l, const std::vector<std::string> &lines)
 {

@@ -14,8 +14,6 @@ namespace {
 constexpr double W = 0.05, G = 0.02, H = 0.25;
 constexpr double RLO = 1.0e-3, RHI = 3.25e-3;
 constexpr double DT = 2.0e-6;
-const std::string CONTACT =
-    "hertz/material 5e6 0.1 0.2857 tangential mindlin NULL 1.0 0.5 damping coeff_restitution";
 
 class PourTest : public LammpsTest {
  protected:
