@@ -155,6 +155,32 @@ TEST_F(IntruderTest, AtRestFlagNeedsTheWholeWindow)
   EXPECT_EQ(c(19), 0.0);
 }
 
+// Periodic along the axis: a body across the y boundary is one body, not two
+// halves a box apart (the compute unwraps with image flags, as xcm() does).
+TEST_F(IntruderTest, BodyAcrossAPeriodicBoundary)
+{
+  cmds({"units si", "atom_style sphere", "boundary f p f", "atom_modify map array",
+        "comm_modify vel yes", "region box block 0 0.04 0 0.02 0 0.06 units box",
+        "create_box 2 box", "neighbor 0.0005 bin",
+        "neigh_modify delay 0 every 1 check yes exclude type 2 2", "pair_style granular",
+        "pair_coeff * * " + CONTACT, "lattice sc 0.001 origin 0.1 0.5 0.0",
+        "region outer cylinder y 0.0101 0.03 0.0040000001 0.0085 0.0195 units box",
+        "region inner cylinder y 0.0101 0.03 0.0030000001 0.0085 0.0195 units box side out",
+        "region shell intersect 2 outer inner", "create_atoms 2 region shell",
+        "group intruder type 2", "set group intruder diameter 0.001",
+        "set group intruder mass 1.0e-4", "timestep 1e-6", "thermo_style custom step",
+        "compute_modify thermo_temp extra/dof 0", "fix body intruder rigid single",
+        "compute intr intruder intruder/wall wall xlo axis y",
+        "thermo_style custom step c_intr[2]", "run 0"});
+  EXPECT_NEAR(c(2), 0.014, TIGHT);
+  // 8 mm in +y: two thirds of the atoms wrap to y < 0.008 with image flag 1
+  cmds({"displace_atoms intruder move 0 0.008 0 units box", "run 0"});
+  EXPECT_NEAR(c(2), evaluate("xcm(intruder,y)"), TIGHT);
+  EXPECT_NEAR(c(2), 0.022, TIGHT);
+  EXPECT_NEAR(c(4), 0.0, 1e-12);
+  EXPECT_NEAR(c(9), 0.0, 1e-9);
+}
+
 struct Bad {
   const char *args;
   const char *expect;
