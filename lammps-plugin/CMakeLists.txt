@@ -3,6 +3,7 @@
 add_library(heleshawplugin MODULE
   heleshaw_plugin.cpp
   fix_pour_uniform.cpp
+  fix_dem_guard.cpp
   compute_intruder_wall.cpp
   sphere_bins.cpp)
 target_include_directories(heleshawplugin PRIVATE ${LAMMPS_HEADER_DIR})

@@ -8,6 +8,7 @@
 #include "version.h"
 
 #include "compute_intruder_wall.h"
+#include "fix_dem_guard.h"
 #include "fix_pour_uniform.h"
 
 using namespace LAMMPS_NS;
@@ -15,6 +16,11 @@ using namespace LAMMPS_NS;
 static Fix *pour_uniform_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixPourUniform(lmp, argc, argv);
+}
+
+static Fix *dem_guard_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixDemGuard(lmp, argc, argv);
 }
 
 static Compute *intruder_wall_creator(LAMMPS *lmp, int argc, char **argv)
@@ -35,6 +41,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "pour/uniform";
   plugin.info = "batch pour of uniform-radius grains above the free surface, KE stop";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &pour_uniform_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "dem/guard";
+  plugin.info = "stops a granular run whose overlaps pass a bound, naming the remedy";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &dem_guard_creator;
   (*register_plugin)(&plugin, lmp);
 
   plugin.style = "compute";

@@ -21,6 +21,7 @@ endfunction()
 heleshaw_gtest(test_pour_uniform)
 heleshaw_gtest(test_intruder_wall)
 heleshaw_gtest(test_intruder_body)
+heleshaw_gtest(test_dem_guard)
 
 # 2 ranks against 1: one executable under mpirun, a second LAMMPS on MPI_COMM_SELF
 add_executable(test_parallel test_parallel.cpp mpi_main.cpp)

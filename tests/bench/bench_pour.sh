@@ -11,7 +11,7 @@ N=${1:-3000} W=${2:-0.08} E=${3:-5e6}
 out=${BENCH_OUT:-$here/build/bench-pour-$N}
 mkdir -p "$out/uniform" "$out/stock"
 common=(-var N "$N" -var width "$W" -var E "$E" -var seed 1 -var height 0.30 -log none)
-# stock region: from 2 cm above the expected final bed (packing 0.6) to the top
+# stock region: 10 cm tall, from 2 cm above the expected final bed (packing 0.6)
 rmean3=$("$HELESHAW_PYTHON" -c "print((3.25e-3**4-1e-3**4)/(4*2.25e-3))")
 zbed=$("$HELESHAW_PYTHON" -c "import math; print($N*4/3*math.pi*$rmean3/($W*0.055*0.6)+0.02)")
 cd "$here/inputs"
