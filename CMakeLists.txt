@@ -29,8 +29,7 @@ add_subdirectory(tests)
 
 # `lmp` on PATH after `. build/env.sh`: the pinned LAMMPS with the plugin path set
 set(PLUGIN_DIR ${PROJECT_BINARY_DIR}/plugins)
-find_program(HELESHAW_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH
-  DOC "A Python 3 with numpy and matplotlib (Debian's /usr/bin/python3)")
+include(cmake/FindAnalysisPython.cmake)
 configure_file(cmake/lmp.in ${PROJECT_BINARY_DIR}/bin/lmp
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE @ONLY)
 configure_file(cmake/env.sh.in ${PROJECT_BINARY_DIR}/env.sh @ONLY)

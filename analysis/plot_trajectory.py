@@ -14,28 +14,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
 
-
-def read_trajectory(path):
-    """Return (header lines, column names, data array); fail clearly on bad files."""
-    header, names = [], None
-    with open(path) as f:
-        for line in f:
-            if not line.startswith("#"):
-                break
-            header.append(line[1:].strip())
-    for h in header:
-        if h.startswith("time "):
-            names = h.split()
-    if names is None:
-        raise ValueError(f"{path}: no column header line ('# time ...')")
-    data = np.loadtxt(path, comments="#", ndmin=2)
-    if data.size == 0:
-        raise ValueError(f"{path}: no data rows")
-    if data.shape[1] != len(names):
-        raise ValueError(f"{path}: {data.shape[1]} columns, header names {len(names)}")
-    return header, names, data
+from readers import read_trajectory  # noqa: E402
 
 
 def main(argv=None):
@@ -43,17 +23,16 @@ def main(argv=None):
     ap.add_argument("trajectory")
     ap.add_argument("-o", "--output", default=None)
     args = ap.parse_args(argv)
-    header, names, data = read_trajectory(args.trajectory)
-    col = {n: i for i, n in enumerate(names)}
-    t = data[:, col["time"]]
+    tr = read_trajectory(args.trajectory)
+    t = tr["time"]
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.6), constrained_layout=True)
-    axes[0].plot(t, 1e3 * data[:, col["penetration"]])
+    axes[0].plot(t, 1e3 * tr["penetration"])
     axes[0].set_xlabel("t (s)")
     axes[0].set_ylabel("vertical penetration z (mm)")
-    axes[1].plot(t, 1e3 * data[:, col["horizontal"]])
+    axes[1].plot(t, 1e3 * tr["horizontal"])
     axes[1].set_xlabel("t (s)")
     axes[1].set_ylabel("horizontal displacement x (mm)")
-    prov = next((h for h in header if h.startswith("lammps")), "")
+    prov = " ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in tr.meta.items())
     fig.suptitle(prov, fontsize=6)
     out = args.output or args.trajectory.rsplit(".", 1)[0] + ".png"
     fig.savefig(out, dpi=120, metadata={"Description": prov})

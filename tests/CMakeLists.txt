@@ -45,7 +45,14 @@ set_tests_properties(deck.pour_quick PROPERTIES FIXTURES_SETUP quick_bed TIMEOUT
 add_test(NAME deck.release_quick
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
           ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/quick release -var scale quick -var maxtime 0.02)
-set_tests_properties(deck.release_quick PROPERTIES FIXTURES_REQUIRED quick_bed TIMEOUT 1500)
+set_tests_properties(deck.release_quick PROPERTIES FIXTURES_REQUIRED quick_bed
+  FIXTURES_SETUP quick_release TIMEOUT 1500)
+
+# Python analysis (pytest), also on the files the deck tests wrote
+add_test(NAME python.analysis
+  COMMAND ${HELESHAW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(python.analysis PROPERTIES FIXTURES_REQUIRED quick_release
+  ENVIRONMENT "HELESHAW_DECK_OUT=${DECK_OUT}/quick;MPLBACKEND=Agg")
 
 # `lmp -h` after the set-up lists the plugin's styles
 add_test(NAME setup.lmp_help_lists_plugin_styles COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -h)

@@ -1,0 +1,40 @@
+"""Seed averages of release curves on a common time grid.
+
+Each run's curve is interpolated linearly onto the grid (np.interp) over the
+range every run covers; a run that stopped early (at rest) is held at its last
+value, since a resting intruder stays where it is. Mean, standard error
+(sample standard deviation / sqrt(n)) and a 95 % band (mean +- t_{0.975,n-1}
+times the standard error; Student's t, tabulated below for n <= 31)."""
+import numpy as np
+
+# two-sided 95 % Student t quantiles for n - 1 = 1..30 degrees of freedom
+_T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+         2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+         2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+
+
+def t975(dof):
+    if dof < 1:
+        return float("nan")
+    return _T975[dof - 1] if dof <= 30 else 1.960
+
+
+def seed_average(curves, grid=None, npoints=500, hold_last=True):
+    """curves: list of (t, y). Returns dict(t, mean, sem, lo, hi, n)."""
+    if not curves:
+        raise ValueError("no curves to average")
+    if grid is None:
+        t_end = max(t[-1] for t, _ in curves) if hold_last else min(t[-1] for t, _ in curves)
+        t_start = max(t[0] for t, _ in curves)
+        grid = np.linspace(t_start, t_end, npoints)
+    ys = []
+    for t, y in curves:
+        t, y = np.asarray(t, float), np.asarray(y, float)
+        yi = np.interp(grid, t, y, right=y[-1] if hold_last else np.nan)
+        ys.append(yi)
+    ys = np.array(ys)
+    n = ys.shape[0]
+    mean = ys.mean(axis=0)
+    sem = ys.std(axis=0, ddof=1) / np.sqrt(n) if n > 1 else np.full_like(mean, np.nan)
+    half = t975(n - 1) * sem
+    return {"t": grid, "mean": mean, "sem": sem, "lo": mean - half, "hi": mean + half, "n": n}

@@ -1,0 +1,98 @@
+"""Readers for what the decks write: release trajectories, bed/release
+summaries and LAMMPS log files. Each fails with a ValueError that names the
+file and what is wrong with it."""
+import re
+
+import numpy as np
+
+TRAJECTORY_COLUMNS = (
+    "time xcm ycm zcm horizontal penetration vx vy vz angle omega gap "
+    "fwall_x fwall_y fwall_z fgrain_x fgrain_y fgrain_z ntouch rest").split()
+
+
+class Trajectory:
+    """One release: `meta` (parameters from the header), `columns`, `data`."""
+
+    def __init__(self, path, meta, columns, data):
+        self.path, self.meta, self.columns, self.data = path, meta, columns, data
+
+    def __getitem__(self, name):
+        try:
+            return self.data[:, self.columns.index(name)]
+        except ValueError:
+            raise KeyError(f"{self.path}: no column {name!r}") from None
+
+
+def _parse_meta(line):
+    """'# lammps 20250204 commit abc mu 0.5 ...' -> {'lammps': '20250204', ...}"""
+    words = line.lstrip("#").split()
+    if len(words) % 2:
+        raise ValueError(f"provenance line has an odd number of words: {line!r}")
+    meta = {}
+    for k, v in zip(words[::2], words[1::2]):
+        try:
+            meta[k] = float(v) if k not in ("lammps", "commit", "scale") else v
+        except ValueError:
+            meta[k] = v
+    return meta
+
+
+def read_trajectory(path):
+    header = []
+    with open(path) as f:
+        for line in f:
+            if not line.startswith("#"):
+                break
+            header.append(line.strip())
+    meta_lines = [h for h in header if h.startswith("# lammps ")]
+    col_lines = [h for h in header if h.startswith("# time ")]
+    if not meta_lines:
+        raise ValueError(f"{path}: no provenance line ('# lammps ...'): not a trajectory file")
+    if not col_lines:
+        raise ValueError(f"{path}: no column line ('# time ...')")
+    columns = col_lines[0].lstrip("#").split()
+    try:
+        data = np.loadtxt(path, comments="#", ndmin=2)
+    except ValueError as e:
+        raise ValueError(f"{path}: malformed data row: {e}") from None
+    if data.size == 0:
+        raise ValueError(f"{path}: no data rows")
+    if data.shape[1] != len(columns):
+        raise ValueError(f"{path}: rows have {data.shape[1]} columns, the header names {len(columns)}")
+    if np.any(np.diff(data[:, 0]) <= 0):
+        raise ValueError(f"{path}: time does not increase")
+    return Trajectory(path, _parse_meta(meta_lines[0]), columns, data)
+
+
+def read_summary(path):
+    """A BED or RELEASE summary line -> dict of its key value pairs."""
+    with open(path) as f:
+        line = f.read().strip()
+    kind, _, rest = line.partition(" ")
+    if kind not in ("BED", "RELEASE"):
+        raise ValueError(f"{path}: not a BED or RELEASE summary line")
+    out = {"kind": kind}
+    words = [w for w in rest.split() if w not in ("m", "J", "s", "rad")]
+    for k, v in zip(words[::2], words[1::2]):
+        try:
+            out[k] = float(v)
+        except ValueError:
+            out[k] = v
+    return out
+
+
+_LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+
+
+def read_log(path):
+    """LAMMPS log -> list of runs: dict(wall, procs, steps, atoms)."""
+    runs = []
+    with open(path) as f:
+        for line in f:
+            m = _LOOP.match(line)
+            if m:
+                runs.append({"wall": float(m.group(1)), "procs": int(m.group(2)),
+                             "steps": int(m.group(3)), "atoms": int(m.group(4))})
+    if not runs:
+        raise ValueError(f"{path}: no 'Loop time' line: not a LAMMPS log, or no run finished")
+    return runs

@@ -1,0 +1,175 @@
+"""Analysis on constructed data with known answers, and on files the decks write."""
+import os
+
+import numpy as np
+import pytest
+
+import averaging
+import claims
+import published
+import readers
+
+HERE = os.path.dirname(__file__)
+
+
+# --- normalised RMSE -------------------------------------------------------
+
+def test_nrmse_identical_curves_is_zero():
+    t = np.linspace(0, 1, 50)
+    assert published.nrmse(t, t ** 2, t, t ** 2) == pytest.approx(0.0, abs=1e-15)
+
+
+def test_nrmse_constant_offset_is_offset_over_max():
+    t = np.linspace(0, 1, 50)
+    ref = 0.1 * np.sin(3 * t)
+    assert published.nrmse(t, ref + 0.004, t, ref) == pytest.approx(0.004 / np.max(np.abs(ref)), rel=1e-12)
+
+
+def test_nrmse_other_sampling_and_partial_overlap():
+    # simulation finely sampled over [0, 0.6], reference coarse over [0, 1]: only t <= 0.6 counts
+    ts = np.linspace(0, 0.6, 601)
+    tr = np.linspace(0, 1, 11)
+    ref = 2.0 * tr
+    sim = 2.0 * ts + 0.01
+    assert published.nrmse(ts, sim, tr, ref) == pytest.approx(0.01 / 2.0, rel=1e-9)
+
+
+def test_nrmse_without_overlap_fails():
+    with pytest.raises(ValueError, match="overlap"):
+        published.nrmse([0, 1], [0, 1], [2, 3], [1, 1])
+
+
+# --- published CSV ----------------------------------------------------------
+
+def write(tmp_path, name, text):
+    p = tmp_path / name
+    p.write_text(text)
+    return str(p)
+
+
+GOOD = """# figure: XZfit
+# curve: experiment vertical
+# quantity: penetration
+# units: ms mm
+# source: constructed for this test
+time,value
+0,0
+100,5
+200,12
+"""
+
+
+def test_load_curve_converts_units(tmp_path):
+    c = published.load_curve(write(tmp_path, "c.csv", GOOD))
+    assert c.meta["figure"] == "XZfit"
+    np.testing.assert_allclose(c.t, [0, 0.1, 0.2])
+    np.testing.assert_allclose(c.y, [0, 0.005, 0.012])
+
+
+@pytest.mark.parametrize("bad,msg", [
+    (GOOD.replace("# source: constructed for this test\n", ""), "lacks source"),
+    (GOOD.replace("ms mm", "hours mm"), "units must be"),
+    (GOOD.replace("time,value", "t,z"), "time,value"),
+    (GOOD.replace("200,12", "200,twelve"), "bad row"),
+])
+def test_load_curve_rejects_malformed(tmp_path, bad, msg):
+    with pytest.raises(ValueError, match=msg):
+        published.load_curve(write(tmp_path, "bad.csv", bad))
+
+
+# --- averaging ----------------------------------------------------------------
+
+def test_seed_average_known_mean_and_band():
+    t = np.linspace(0, 1, 11)
+    curves = [(t, t + d) for d in (-0.1, 0.0, 0.1)]
+    avg = averaging.seed_average(curves, grid=t)
+    np.testing.assert_allclose(avg["mean"], t, atol=1e-15)
+    np.testing.assert_allclose(avg["sem"], 0.1 / np.sqrt(3), rtol=1e-12)    # std 0.1, n 3
+    np.testing.assert_allclose(avg["hi"] - avg["mean"], 4.303 * 0.1 / np.sqrt(3), rtol=1e-12)
+
+
+def test_seed_average_holds_a_run_that_stopped_early():
+    a = (np.array([0.0, 1.0, 2.0]), np.array([0.0, 1.0, 2.0]))
+    b = (np.array([0.0, 1.0]), np.array([0.0, 1.0]))    # at rest from t = 1
+    avg = averaging.seed_average([a, b], grid=np.array([0.0, 1.0, 2.0]))
+    np.testing.assert_allclose(avg["mean"], [0.0, 1.0, 1.5])
+
+
+# --- claims -----------------------------------------------------------------
+
+def runs(depth, xmax, floor, n=10, noise=0.0005, seed=0):
+    rng = np.random.default_rng(seed)
+    return [{"depth": depth + noise * rng.standard_normal(), "xmax": xmax + noise * rng.standard_normal(),
+             "floor": floor} for _ in range(n)]
+
+
+PAPERLIKE = {
+    "mu": {0.05: runs(0.09, 0.020, True), 0.10: runs(0.088, 0.021, True), 0.25: runs(0.07, 0.024, False, seed=1),
+           0.50: runs(0.055, 0.025, False, seed=2), 0.90: runs(0.04, 0.026, False, seed=3)},
+    "E": {v: runs(0.055 - 0.001 * np.log10(v / 5e9), 0.025, False, seed=int(i)) for i, v in
+          enumerate([5e8, 1e9, 2.5e9, 5e9, 1e10, 5e10])},
+    "e": {0.05: runs(0.062, 0.025, False, seed=9), **{v: runs(0.055, 0.025, False, seed=10 + i)
+                                                      for i, v in enumerate([0.1, 0.3, 0.5, 0.7, 0.9])}},
+}
+
+
+def test_claims_hold_on_paperlike_results():
+    rows = claims.check_all(PAPERLIKE)
+    assert [r[2] for r in rows] == ["holds"] * 6, claims.format_table(rows)
+
+
+def test_claims_fail_when_violated():
+    mu = {0.05: runs(0.05, 0.02, False), 0.10: runs(0.05, 0.02, False), 0.25: runs(0.04, 0.02, True, seed=1),
+          0.50: runs(0.05, 0.03, True, seed=2), 0.90: runs(0.06, 0.05, True, seed=3)}
+    e = {0.05: runs(0.040, 0.02, False), 0.1: runs(0.055, 0.02, False, seed=4), 0.9: runs(0.080, 0.02, False, seed=5)}
+    verdicts = {r[0]: r[2] for r in claims.check_all({"mu": mu, "e": e})}
+    assert verdicts["floor reached for mu <= 0.1, not for mu >= 0.25"] == "fails"
+    assert verdicts["final depth decreases as mu grows (mu >= 0.25)"] == "fails"
+    assert verdicts["relatively larger penetration at e = 0.05 than at the other e"] == "fails"
+    assert verdicts["weak effect of e (e > 0.05) on the final depth (< 15% over the sweep)"] == "fails"
+
+
+def test_claims_undecided_when_seeds_cannot_tell():
+    noisy = {0.25: runs(0.056, 0.025, False, n=3, noise=0.01, seed=1),
+             0.50: runs(0.055, 0.025, False, n=3, noise=0.01, seed=2)}
+    rows = dict((r[0], r[2]) for r in claims.check_all({"mu": noisy}))
+    assert rows["final depth decreases as mu grows (mu >= 0.25)"] == "undecided"
+    assert rows["floor reached for mu <= 0.1, not for mu >= 0.25"] == "undecided"
+
+
+# --- readers on broken files ----------------------------------------------------
+
+def test_trajectory_reader_rejects_broken_files(tmp_path):
+    with pytest.raises(ValueError, match="provenance"):
+        readers.read_trajectory(write(tmp_path, "a.dat", "# time x\n0 1\n"))
+    head = "# lammps 20250204 commit abc mu 0.5\n# time penetration\n"
+    with pytest.raises(ValueError, match="columns"):
+        readers.read_trajectory(write(tmp_path, "b.dat", head + "0 1 2\n"))
+    with pytest.raises(ValueError, match="no data rows"):
+        readers.read_trajectory(write(tmp_path, "c.dat", head))
+    with pytest.raises(ValueError, match="does not increase"):
+        readers.read_trajectory(write(tmp_path, "d.dat", head + "0 1\n0 2\n"))
+
+
+def test_log_reader(tmp_path):
+    p = write(tmp_path, "log", "Loop time of 12.5 on 2 procs for 1000 steps with 8000 atoms\n")
+    assert readers.read_log(p) == [{"wall": 12.5, "procs": 2, "steps": 1000, "atoms": 8000}]
+    with pytest.raises(ValueError, match="Loop time"):
+        readers.read_log(write(tmp_path, "notlog", "hello\n"))
+
+
+# --- readers on real deck output (CTest passes the deck-test directory) ------
+
+DECK = os.environ.get("HELESHAW_DECK_OUT")
+
+
+@pytest.mark.skipif(not DECK, reason="run under CTest after the deck tests")
+def test_readers_on_deck_output():
+    tr = readers.read_trajectory(os.path.join(DECK, "trajectory.dat"))
+    assert tr.columns == readers.TRAJECTORY_COLUMNS
+    assert tr.meta["lammps"] == "20250204" and tr.meta["mu"] == 0.5
+    assert np.all(np.diff(tr["time"]) > 0)
+    bed = readers.read_summary(os.path.join(DECK, "bed.summary"))
+    assert bed["kind"] == "BED" and bed["grains"] > 0
+    runs_ = readers.read_log(os.path.join(DECK, "log.release"))
+    assert runs_[-1]["atoms"] > bed["grains"]
