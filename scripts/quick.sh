@@ -7,8 +7,11 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 out=$(mkdir -p "${1:-$here/run-quick}" && cd "${1:-$here/run-quick}" && pwd)
 "$here/scripts/setup.sh"
 . "$here/build/env.sh"
-ranks=${RANKS:-1}
-run() { if [ "$ranks" -gt 1 ]; then mpirun --allow-run-as-root -np "$ranks" lmp "$@"; else lmp "$@"; fi; }
+# MPI ranks per run: RANKS, default the cores up to 2 (the cell splits along x)
+cores=$(nproc 2>/dev/null || echo 1)
+ranks=${RANKS:-$(( cores < 2 ? cores : 2 ))}
+[ "$(id -u)" = 0 ] && export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+run() { if [ "$ranks" -gt 1 ]; then mpirun -np "$ranks" lmp "$@"; else lmp "$@"; fi; }
 cd "$here/inputs"
 [ -f "$out/bed.restart" ] || run -in in.pour -var scale quick -var out "$out" -log "$out/log.pour"
 run -in in.release -var bed "$out" -var scale quick -var maxtime "${MAXTIME:-0.5}" -log "$out/log.release"
