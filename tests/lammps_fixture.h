@@ -93,6 +93,17 @@ class LammpsTest : public ::testing::Test {
   }
 };
 
+// A bad-input case: the command's arguments and a fragment of the error expected.
+struct BadInput {
+  const char *args;
+  const char *expect;
+};
+
+inline void PrintTo(const BadInput &b, std::ostream *os)
+{
+  *os << '"' << b.args << '"';
+}
+
 // The LAMMPS error message of running `lines`, or "" if they ran.
 inline std::string error_of(LAMMPS_NS::LAMMPS *lmp, const std::vector<std::string> &lines)
 {

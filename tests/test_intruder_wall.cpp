@@ -181,17 +181,7 @@ TEST_F(IntruderTest, BodyAcrossAPeriodicBoundary)
   EXPECT_NEAR(c(9), 0.0, 1e-9);
 }
 
-struct Bad {
-  const char *args;
-  const char *expect;
-};
-
-void PrintTo(const Bad &b, std::ostream *os)
-{
-  *os << '"' << b.args << '"';
-}
-
-class IntruderBadInput : public IntruderTest, public ::testing::WithParamInterface<Bad> {};
+class IntruderBadInput : public IntruderTest, public ::testing::WithParamInterface<BadInput> {};
 
 TEST_P(IntruderBadInput, GivesAClearError)
 {
@@ -207,19 +197,19 @@ TEST_P(IntruderBadInput, GivesAClearError)
 INSTANTIATE_TEST_SUITE_P(
     Keywords, IntruderBadInput,
     ::testing::Values(
-        Bad{"intruder intruder/wall axis y", "requires keyword wall"},
-        Bad{"intruder intruder/wall wall xlo", "requires keyword axis"},
-        Bad{"intruder intruder/wall wall zlo axis y", "wall must be xlo, xhi, ylo, yhi, x POS or y POS"},
-        Bad{"intruder intruder/wall wall xlo axis x", "axis must lie in the wall plane"},
-        Bad{"intruder intruder/wall wall xlo axis q", "axis must be x, y or z"},
-        Bad{"nobody intruder/wall wall xlo axis y", "group nobody is empty"},
-        Bad{"intruder intruder/wall wall xlo axis y radius -1", "radius must be > 0"},
-        Bad{"intruder intruder/wall wall xlo axis y walls nosuchfix", "no fix with ID nosuchfix"},
-        Bad{"intruder intruder/wall wall xlo axis y walls body", "is rigid, not wall/gran"},
-        Bad{"intruder intruder/wall wall xlo axis y walls nocontacts", "needs the keyword contacts"},
-        Bad{"intruder intruder/wall wall xlo axis y rest 0 1", "rest: need vrest > 0"},
-        Bad{"intruder intruder/wall wall xlo axis y frobnicate", "Unknown compute intruder/wall keyword"}),
-    [](const ::testing::TestParamInfo<Bad> &info) { return "case" + num(info.index); });
+        BadInput{"intruder intruder/wall axis y", "requires keyword wall"},
+        BadInput{"intruder intruder/wall wall xlo", "requires keyword axis"},
+        BadInput{"intruder intruder/wall wall zlo axis y", "wall must be xlo, xhi, ylo, yhi, x POS or y POS"},
+        BadInput{"intruder intruder/wall wall xlo axis x", "axis must lie in the wall plane"},
+        BadInput{"intruder intruder/wall wall xlo axis q", "axis must be x, y or z"},
+        BadInput{"nobody intruder/wall wall xlo axis y", "group nobody is empty"},
+        BadInput{"intruder intruder/wall wall xlo axis y radius -1", "radius must be > 0"},
+        BadInput{"intruder intruder/wall wall xlo axis y walls nosuchfix", "no fix with ID nosuchfix"},
+        BadInput{"intruder intruder/wall wall xlo axis y walls body", "is rigid, not wall/gran"},
+        BadInput{"intruder intruder/wall wall xlo axis y walls nocontacts", "needs the keyword contacts"},
+        BadInput{"intruder intruder/wall wall xlo axis y rest 0 1", "rest: need vrest > 0"},
+        BadInput{"intruder intruder/wall wall xlo axis y frobnicate", "Unknown compute intruder/wall keyword"}),
+    [](const ::testing::TestParamInfo<BadInput> &info) { return "case" + num(info.index); });
 
 TEST_F(IntruderTest, GroupThatIsNoRigidBodyIsRefused)
 {

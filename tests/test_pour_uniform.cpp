@@ -257,16 +257,6 @@ TEST_F(PourTest, RestartWithOtherNIsRefused)
 }
 
 // Bad input: each gives a LAMMPS error that names the keyword and the allowed range.
-struct BadInput {
-  const char *args;
-  const char *expect;
-};
-
-void PrintTo(const BadInput &b, std::ostream *os)
-{
-  *os << '"' << b.args << '"';
-}
-
 class PourBadInput : public PourTest, public ::testing::WithParamInterface<BadInput> {};
 
 TEST_P(PourBadInput, GivesAClearError)
