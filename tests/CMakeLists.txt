@@ -50,9 +50,15 @@ set_tests_properties(deck.release_quick PROPERTIES FIXTURES_REQUIRED quick_bed
 
 # Python analysis (pytest), also on the files the deck tests wrote
 add_test(NAME python.analysis
-  COMMAND ${HELESHAW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  COMMAND ${HELESHAW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)
 set_tests_properties(python.analysis PROPERTIES FIXTURES_REQUIRED quick_release
   ENVIRONMENT "HELESHAW_DECK_OUT=${DECK_OUT}/quick;MPLBACKEND=Agg")
+
+# The sweep runner with the real LAMMPS at the tiny scale (pytest)
+add_test(NAME python.sweeps
+  COMMAND ${HELESHAW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sweep.py)
+set_tests_properties(python.sweeps PROPERTIES TIMEOUT 1800 PROCESSORS 2
+  ENVIRONMENT "HELESHAW_LMP=${PROJECT_BINARY_DIR}/bin/lmp;${MPI_TEST_ENV}")
 
 # `lmp -h` after the set-up lists the plugin's styles
 add_test(NAME setup.lmp_help_lists_plugin_styles COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -h)

@@ -1,0 +1,394 @@
+#!/usr/bin/env python3
+"""Batch sweeps of pour + release runs over mu, E, e and seeds.
+
+usage:
+  sweep.py run DEF.toml [--out DIR] [--parallel N] [--dry-run] [--only I]
+  sweep.py slurm DEF.toml [--out DIR]      # write a Slurm job-array script
+
+A definition (TOML) names the scale preset, the seeds, the ranks per run, how
+many runs go at once, the bed policy and the parameter lists ([vary]); the
+product of the [vary] lists and the seeds gives the runs.
+
+Execution: a batch of separate `mpirun -np RANKS lmp` processes, PARALLEL at
+a time, rather than LAMMPS's -partition mode: runs of a sweep take very
+different times (a low-friction intruder sinks to the floor, a high-friction
+one stops early), and with separate processes a finished run frees its cores
+for the next one, a failed run fails alone, and an interrupted sweep resumes
+run by run.
+
+Resume: a run works in DIR/NAME/RUN.partial and is renamed to DIR/NAME/RUN
+only once its outputs are complete and valid, so rerunning the command skips
+finished runs, removes and redoes partial ones, and never overwrites a good
+result; killing it loses at most the runs in flight. A finished run whose
+outputs no longer read as valid (corrupted) is moved aside to RUN.bad-N and
+redone.
+
+Bed policy: "per_run" (default) pours a bed for every seed and parameter set
+(friction changes the packing); "per_seed" pours one bed per seed with the
+default parameters and the release switches them and relaxes the bed first
+(cheaper; in.release's relax).
+
+Manifest: DIR/NAME/manifest.json, rewritten after every run: for each run its
+parameters, seed, status, wall time, paths, LAMMPS version and git commit, and
+for a failed run the error line of its log. Exit status 0 only if all runs
+succeeded.
+"""
+import argparse
+import itertools
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+import tomllib
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(ROOT, "analysis"))
+import readers  # noqa: E402
+
+# parameters a sweep may vary, with the range a value must lie in
+PARAMETERS = {
+    "mu": (0.0, 10.0), "E": (1e3, 1e13), "e": (0.01, 1.0), "nu": (-1.0, 0.5),
+    "rho": (1e-3, 1e5), "N": (1, 1e8), "width": (0.08, 10.0), "gap": (0.053, 1.0),
+}
+SCALES = ("tiny", "quick", "small", "paper")
+POLICIES = ("per_run", "per_seed")
+
+
+class DefinitionError(ValueError):
+    pass
+
+
+def load_definition(path):
+    try:
+        with open(path, "rb") as f:
+            d = tomllib.load(f)
+    except (OSError, tomllib.TOMLDecodeError) as e:
+        raise DefinitionError(f"{path}: {e}") from None
+    name = d.get("name") or os.path.splitext(os.path.basename(path))[0]
+    scale = d.get("scale", "quick")
+    if scale not in SCALES:
+        raise DefinitionError(f"{path}: scale must be one of {', '.join(SCALES)}, got {scale!r}")
+    seeds = d.get("seeds")
+    if not isinstance(seeds, list) or not seeds or not all(isinstance(s, int) and s > 0 for s in seeds):
+        raise DefinitionError(f"{path}: seeds must be a non-empty list of positive integers")
+    vary = d.get("vary")
+    if not isinstance(vary, dict) or not vary:
+        raise DefinitionError(f"{path}: [vary] must list at least one parameter")
+    for key, values in vary.items():
+        if key not in PARAMETERS:
+            raise DefinitionError(f"{path}: unknown parameter {key!r} in [vary]; "
+                                  f"allowed: {', '.join(PARAMETERS)}")
+        if not isinstance(values, list) or not values:
+            raise DefinitionError(f"{path}: [vary] {key} must be a non-empty list")
+        lo, hi = PARAMETERS[key]
+        for v in values:
+            if not isinstance(v, (int, float)) or isinstance(v, bool) or not lo <= v <= hi:
+                raise DefinitionError(f"{path}: [vary] {key} = {v!r} is not a number in [{lo:g}, {hi:g}]")
+    tables = {}
+    for t in ("fixed", "pour", "release"):
+        tables[t] = d.get(t, {})
+        if not isinstance(tables[t], dict):
+            raise DefinitionError(f"{path}: [{t}] must be a table")
+        for key, v in tables[t].items():
+            if not isinstance(v, (int, float, str)) or isinstance(v, bool):
+                raise DefinitionError(f"{path}: [{t}] {key} must be a number or string")
+    ranks, parallel = d.get("ranks", 1), d.get("parallel", 1)
+    for k, v in (("ranks", ranks), ("parallel", parallel)):
+        if not isinstance(v, int) or v < 1:
+            raise DefinitionError(f"{path}: {k} must be a positive integer, got {v!r}")
+    policy = d.get("bed_policy", "per_run")
+    if policy not in POLICIES:
+        raise DefinitionError(f"{path}: bed_policy must be one of {', '.join(POLICIES)}, got {policy!r}")
+    return {"name": name, "scale": scale, "seeds": seeds, "vary": vary, **tables,
+            "ranks": ranks, "parallel": parallel, "bed_policy": policy, "path": os.path.abspath(path)}
+
+
+def fmt(v):
+    return f"{v:g}" if isinstance(v, float) else str(v)
+
+
+def expand(defn):
+    keys = list(defn["vary"])
+    runs = []
+    for combo in itertools.product(*(defn["vary"][k] for k in keys)):
+        params = dict(zip(keys, combo))
+        for seed in defn["seeds"]:
+            rid = "_".join(f"{k}{fmt(v)}" for k, v in params.items()) + f"_seed{seed}"
+            runs.append({"id": rid, "params": params, "seed": seed})
+    return runs
+
+
+def lmp_vars(d):
+    out = []
+    for k, v in d.items():
+        out += ["-var", k, fmt(v)]
+    return out
+
+
+def git_commit():
+    try:
+        c = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short=12", "HEAD"],
+                           capture_output=True, text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True).stdout.strip()
+        return c + ("-dirty" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def run_valid(path):
+    """A finished run: trajectory and summaries read as valid."""
+    try:
+        tr = readers.read_trajectory(os.path.join(path, "trajectory.dat"))
+        rel = readers.read_summary(os.path.join(path, "release.summary"))
+        if rel["kind"] != "RELEASE" or len(tr.data) < 2:
+            return False
+        return True
+    except (OSError, ValueError, KeyError, StopIteration):
+        return False
+
+
+def bed_valid(path):
+    try:
+        bed = readers.read_summary(os.path.join(path, "bed.summary"))
+        return bed["kind"] == "BED" and os.path.getsize(os.path.join(path, "bed.restart")) > 0
+    except (OSError, ValueError, KeyError):
+        return False
+
+
+def last_error(log):
+    try:
+        with open(log, errors="replace") as f:
+            errs = [l.strip() for l in f if l.startswith("ERROR")]
+        return errs[-1] if errs else "no ERROR line (killed, or crashed without a message)"
+    except OSError:
+        return "no log"
+
+
+class Sweep:
+    def __init__(self, defn, out, parallel=None, lmp=None, mpirun=None):
+        self.d = defn
+        self.dir = os.path.join(os.path.abspath(out), defn["name"])
+        self.parallel = parallel or defn["parallel"]
+        # the project's lmp wrapper (HELESHAW_LMP, else build/bin/lmp of this checkout)
+        self.lmp = lmp or os.environ.get("HELESHAW_LMP") or os.path.join(ROOT, "build", "bin", "lmp")
+        self.mpirun = mpirun or os.environ.get("MPIRUN", "mpirun")
+        self.runs = expand(defn)
+        self.commit = git_commit()
+        self.manifest_path = os.path.join(self.dir, "manifest.json")
+        self.records = {}
+
+    # -- commands of one run ----------------------------------------------------
+    def command(self, deck, extra, log):
+        cmd = [self.lmp, "-in", deck, "-log", log, "-screen", "none"] + extra
+        if self.d["ranks"] > 1:
+            cmd = [self.mpirun, "-np", str(self.d["ranks"])] + cmd
+        return cmd
+
+    def pour_vars(self, seed, params, out):
+        return {"scale": self.d["scale"], "seed": seed, **self.d["fixed"], **self.d["pour"], **params, "out": out}
+
+    def script(self, run, work):
+        """One run as a shell command line: pour (per_run policy) then release."""
+        steps = []
+        if self.d["bed_policy"] == "per_seed":
+            bed = os.path.join(self.dir, "beds", f"seed{run['seed']}")
+        else:
+            bed = work
+            steps.append(" ".join(map(sh, self.command(
+                "in.pour", lmp_vars(self.pour_vars(run["seed"], run["params"], work)),
+                os.path.join(work, "log.pour")))))
+        rel = {"scale": self.d["scale"], **self.d["fixed"], **self.d["release"], **run["params"],
+               "bed": bed, "out": work}
+        steps.append(" ".join(map(sh, self.command("in.release", lmp_vars(rel), os.path.join(work, "log.release")))))
+        return " && ".join(steps)
+
+    # -- the manifest --------------------------------------------------------------
+    def write_manifest(self):
+        doc = {"name": self.d["name"], "definition": self.d["path"], "scale": self.d["scale"],
+               "bed_policy": self.d["bed_policy"], "ranks": self.d["ranks"], "git_commit": self.commit,
+               "lammps": "20250204", "updated": time.strftime("%Y-%m-%dT%H:%M:%S"),
+               "runs": [self.records[r["id"]] for r in self.runs]}
+        tmp = self.manifest_path + ".tmp"
+        with open(tmp, "w") as f:
+            json.dump(doc, f, indent=1)
+        os.replace(tmp, self.manifest_path)
+
+    def record(self, run, status, wall=None, error=None):
+        path = os.path.join(self.dir, run["id"])
+        rec = {"id": run["id"], "params": run["params"], "seed": run["seed"], "status": status,
+               "wall_time_s": wall, "path": path, "git_commit": self.commit, "lammps": None}
+        if status == "done":
+            tr = readers.read_trajectory(os.path.join(path, "trajectory.dat"))
+            rec["git_commit"] = tr.meta.get("commit", self.commit)
+            rec["lammps"] = tr.meta.get("lammps")
+            rec["trajectory"] = os.path.join(path, "trajectory.dat")
+        if error:
+            rec["error"] = error
+        self.records[run["id"]] = rec
+
+    # -- run the sweep -----------------------------------------------------------
+    def prepare(self):
+        """Status of every run; partial and corrupted ones cleared for a redo."""
+        os.makedirs(self.dir, exist_ok=True)
+        old = {}
+        if os.path.exists(self.manifest_path):
+            try:
+                with open(self.manifest_path) as f:
+                    old = {r["id"]: r for r in json.load(f)["runs"]}
+            except (OSError, ValueError, KeyError):
+                old = {}
+        todo = []
+        for run in self.runs:
+            path = os.path.join(self.dir, run["id"])
+            shutil.rmtree(path + ".partial", ignore_errors=True)
+            if os.path.isdir(path) and run_valid(path):
+                self.record(run, "done", wall=old.get(run["id"], {}).get("wall_time_s"))
+                continue
+            if os.path.isdir(path):    # finished once, now corrupted: keep it aside, redo
+                k = 1
+                while os.path.exists(f"{path}.bad-{k}"):
+                    k += 1
+                os.rename(path, f"{path}.bad-{k}")
+            self.record(run, "pending")
+            todo.append(run)
+        beds = os.path.join(self.dir, "beds")
+        if os.path.isdir(beds):
+            for b in os.listdir(beds):
+                if b.endswith(".partial"):
+                    shutil.rmtree(os.path.join(beds, b), ignore_errors=True)
+        self.write_manifest()
+        return todo
+
+    def dry_run(self):
+        todo = self.prepare()
+        print(f"sweep {self.d['name']}: {len(self.runs)} runs, {len(self.runs) - len(todo)} done, "
+              f"{len(todo)} to run, {self.parallel} at a time, {self.d['ranks']} rank(s) each")
+        for run in todo:
+            work = os.path.join(self.dir, run["id"]) + ".partial"
+            print(f"  {run['id']}: {self.script(run, work)}")
+        return 0
+
+    def execute(self, only=None):
+        todo = self.prepare()
+        if only is not None:
+            todo = [r for r in todo if r is self.runs[only]]
+        if self.d["bed_policy"] == "per_seed":
+            self.pour_beds(todo)
+        running, done, failed, t0 = {}, 0, 0, time.time()
+        durations = []
+        queue = list(todo)
+        while queue or running:
+            while queue and len(running) < self.parallel:
+                run = queue.pop(0)
+                work = os.path.join(self.dir, run["id"]) + ".partial"
+                os.makedirs(work, exist_ok=True)
+                proc = subprocess.Popen(["bash", "-c", self.script(run, work)], cwd=os.path.join(ROOT, "inputs"),
+                                        stdout=subprocess.DEVNULL, stderr=open(os.path.join(work, "stderr"), "w"))
+                running[proc] = (run, work, time.time())
+                self.record(run, "running")
+                self.write_manifest()
+            time.sleep(0.5)
+            for proc in [p for p in running if p.poll() is not None]:
+                run, work, start = running.pop(proc)
+                wall = time.time() - start
+                final = os.path.join(self.dir, run["id"])
+                if proc.returncode == 0 and run_valid(work):
+                    os.rename(work, final)
+                    self.record(run, "done", wall=wall)
+                    done += 1
+                    durations.append(wall)
+                else:
+                    log = os.path.join(work, "log.release")
+                    if not os.path.exists(log):
+                        log = os.path.join(work, "log.pour")
+                    self.record(run, "failed", wall=wall, error=last_error(log))
+                    failed += 1
+                self.write_manifest()
+                left = len(queue) + len(running)
+                eta = (sum(durations) / len(durations)) * left / self.parallel if durations else float("nan")
+                print(f"[{self.d['name']}] {done} done, {len(running)} running, {failed} failed, "
+                      f"{len(queue)} queued; about {eta / 60:.1f} min left "
+                      f"({time.time() - t0:.0f} s so far): {run['id']} {self.records[run['id']]['status']}",
+                      flush=True)
+        bad = [r for r in self.records.values() if r["status"] != "done"]
+        if only is not None:
+            bad = [self.records[self.runs[only]["id"]]] if self.records[self.runs[only]["id"]]["status"] != "done" else []
+        for r in bad:
+            print(f"  not done: {r['id']}: {r.get('error', r['status'])}")
+        return 0 if not bad else 1
+
+    def pour_beds(self, todo):
+        """per_seed: one bed per seed, poured before the releases that share it."""
+        seeds = sorted({r["seed"] for r in todo})
+        for s in seeds:
+            bed = os.path.join(self.dir, "beds", f"seed{s}")
+            if bed_valid(bed):
+                continue
+            partial = bed + ".partial"
+            shutil.rmtree(partial, ignore_errors=True)
+            os.makedirs(partial)
+            rc = subprocess.run(self.command("in.pour", lmp_vars(self.pour_vars(s, {}, partial)),
+                                             os.path.join(partial, "log.pour")),
+                                cwd=os.path.join(ROOT, "inputs"), stdout=subprocess.DEVNULL).returncode
+            if rc == 0 and bed_valid(partial):
+                shutil.rmtree(bed, ignore_errors=True)
+                os.rename(partial, bed)
+            else:
+                print(f"[{self.d['name']}] bed for seed {s} failed: {last_error(os.path.join(partial, 'log.pour'))}")
+
+    def slurm(self):
+        self.prepare()
+        script = os.path.join(self.dir, "slurm_array.sh")
+        n = len(self.runs)
+        with open(script, "w") as f:
+            f.write(f"""#!/bin/bash
+# Slurm job array for sweep {self.d['name']} ({n} runs), from {self.d['path']}.
+# Each task runs one run through the same command, outputs and resume rules:
+#   sbatch {script}
+#SBATCH --job-name={self.d['name']}
+#SBATCH --array=0-{n - 1}
+#SBATCH --ntasks={self.d['ranks']}
+#SBATCH --output={self.dir}/slurm-%A_%a.out
+set -euo pipefail
+. {ROOT}/build/env.sh
+export MPIRUN="srun"
+exec "$HELESHAW_PYTHON" {os.path.abspath(__file__)} run {self.d['path']} --out {os.path.dirname(self.dir)} --only "$SLURM_ARRAY_TASK_ID"
+""")
+        os.chmod(script, 0o755)
+        print(f"wrote {script}: sbatch it to run the {n} runs as a job array")
+        return 0
+
+
+def sh(word):
+    return "'" + word.replace("'", "'\\''") + "'"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("action", choices=("run", "slurm"))
+    ap.add_argument("definition")
+    ap.add_argument("--out", default=os.path.join(ROOT, "sweep-results"))
+    ap.add_argument("--parallel", type=int, default=None, help="runs at once (default: the definition's)")
+    ap.add_argument("--dry-run", action="store_true", help="show the runs and their commands, run nothing")
+    ap.add_argument("--only", type=int, default=None, help="run only run number I (0-based; job arrays)")
+    args = ap.parse_args(argv)
+    try:
+        defn = load_definition(args.definition)
+    except DefinitionError as e:
+        print(f"sweep: bad definition: {e}", file=sys.stderr)
+        return 2
+    sweep = Sweep(defn, args.out, parallel=args.parallel)
+    if args.only is not None and not 0 <= args.only < len(sweep.runs):
+        print(f"sweep: --only must be in 0..{len(sweep.runs) - 1}", file=sys.stderr)
+        return 2
+    if args.action == "slurm":
+        return sweep.slurm()
+    return sweep.dry_run() if args.dry_run else sweep.execute(args.only)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,138 @@
+"""The sweep runner end to end with the real LAMMPS at the tiny scale: a
+complete manifest, resume after a kill, a corrupted output redone, and bad
+definitions refused before anything runs."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+SWEEP = os.path.join(ROOT, "sweeps", "sweep.py")
+LMP = os.environ.get("HELESHAW_LMP", os.path.join(ROOT, "build", "bin", "lmp"))
+needs_lmp = pytest.mark.skipif(not os.path.exists(LMP), reason="no built lmp")
+
+TINY = """name = "tiny"
+scale = "tiny"
+seeds = [1, 2]
+ranks = 1
+parallel = 2
+[vary]
+mu = [0.1, 0.5]
+[release]
+maxtime = 0.004
+"""
+
+
+def sweep(defn, out, *args, **kw):
+    return subprocess.run([sys.executable, SWEEP, "run", defn, "--out", out, *args],
+                          capture_output=True, text=True, **kw)
+
+
+def manifest(out):
+    with open(os.path.join(out, "tiny", "manifest.json")) as f:
+        return json.load(f)
+
+
+@pytest.fixture
+def definition(tmp_path):
+    p = tmp_path / "tiny.toml"
+    p.write_text(TINY)
+    return str(p)
+
+
+@needs_lmp
+def test_tiny_sweep_end_to_end_then_resume_and_redo(definition, tmp_path):
+    out = str(tmp_path / "out")
+    # start, kill once the first run is in, then rerun
+    proc = subprocess.Popen([sys.executable, SWEEP, "run", definition, "--out", out, "--parallel", "1"],
+                            stdout=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.time() + 600
+    while time.time() < deadline:
+        line = proc.stdout.readline()
+        if " done," in line and line.split()[1] == "1":
+            break
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    first = manifest(out)
+    done_before = {r["id"] for r in first["runs"] if r["status"] == "done"}
+    assert len(done_before) == 1
+    stamp = {i: os.path.getmtime(os.path.join(out, "tiny", i, "trajectory.dat")) for i in done_before}
+
+    r = sweep(definition, out)
+    assert r.returncode == 0, r.stdout + r.stderr
+    m = manifest(out)
+    assert [x["status"] for x in m["runs"]] == ["done"] * 4
+    assert sorted(x["id"] for x in m["runs"]) == sorted(
+        ["mu0.1_seed1", "mu0.1_seed2", "mu0.5_seed1", "mu0.5_seed2"])
+    for x in m["runs"]:
+        assert x["lammps"] == "20250204" and x["git_commit"] and x["wall_time_s"] > 0
+        assert os.path.exists(x["trajectory"])
+    # the run finished before the kill was not redone, and nothing is left half-done
+    for i, t in stamp.items():
+        assert os.path.getmtime(os.path.join(out, "tiny", i, "trajectory.dat")) == t
+    assert not [d for d in os.listdir(os.path.join(out, "tiny")) if d.endswith(".partial")]
+
+    # a corrupted output is found and its run redone; the good ones are left alone
+    bad = os.path.join(out, "tiny", "mu0.5_seed2", "trajectory.dat")
+    with open(bad, "w") as f:
+        f.write("# garbage\n1 2 3\n")
+    keep = os.path.getmtime(os.path.join(out, "tiny", "mu0.1_seed1", "trajectory.dat"))
+    r = sweep(definition, out)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "mu0.5_seed2 done" in r.stdout
+    assert os.path.getmtime(os.path.join(out, "tiny", "mu0.1_seed1", "trajectory.dat")) == keep
+    assert os.path.isdir(os.path.join(out, "tiny", "mu0.5_seed2.bad-1"))
+    assert [x["status"] for x in manifest(out)["runs"]] == ["done"] * 4
+
+
+@needs_lmp
+def test_failed_run_is_recorded_and_the_exit_status_says_so(tmp_path):
+    p = tmp_path / "fail.toml"
+    # a box 2 cm high cannot hold the pour zone: the pour stops with its error
+    p.write_text(TINY.replace("seeds = [1, 2]", "seeds = [1]").replace("mu = [0.1, 0.5]", "mu = [0.5]")
+                 + "[pour]\nheight = 0.02\n")
+    out = str(tmp_path / "out")
+    r = sweep(str(p), out)
+    assert r.returncode == 1
+    m = manifest(out)
+    assert m["runs"][0]["status"] == "failed"
+    assert "pour/uniform" in m["runs"][0]["error"]
+
+
+@pytest.mark.parametrize("text,msg", [
+    (TINY.replace("mu = [0.1, 0.5]", "friction = [0.1]"), "unknown parameter 'friction'"),
+    (TINY.replace("mu = [0.1, 0.5]", "mu = []"), "non-empty list"),
+    (TINY.replace("mu = [0.1, 0.5]", "mu = [0.1, \"high\"]"), "is not a number"),
+    (TINY.replace("mu = [0.1, 0.5]", "e = [1.5]"), "is not a number in"),
+    (TINY.replace("seeds = [1, 2]", "seeds = []"), "seeds must be"),
+    (TINY.replace('scale = "tiny"', 'scale = "huge"'), "scale must be one of"),
+])
+def test_bad_definitions_are_refused_before_anything_runs(tmp_path, text, msg):
+    p = tmp_path / "bad.toml"
+    p.write_text(text)
+    out = tmp_path / "out"
+    r = sweep(str(p), str(out))
+    assert r.returncode == 2
+    assert msg in r.stderr
+    assert not out.exists()
+
+
+def test_dry_run_lists_every_run_and_runs_nothing(definition, tmp_path):
+    out = tmp_path / "out"
+    r = sweep(definition, str(out), "--dry-run")
+    assert r.returncode == 0
+    assert "4 runs, 0 done, 4 to run" in r.stdout
+    assert r.stdout.count("in.release") == 4
+    assert not list((out / "tiny").glob("*.partial"))
+
+
+def test_slurm_script(definition, tmp_path):
+    r = subprocess.run([sys.executable, SWEEP, "slurm", definition, "--out", str(tmp_path)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0
+    text = (tmp_path / "tiny" / "slurm_array.sh").read_text()
+    assert "#SBATCH --array=0-3" in text and "--only \"$SLURM_ARRAY_TASK_ID\"" in text
