@@ -1,4 +1,5 @@
 """Analysis on constructed data with known answers, and on files the decks write."""
+import json
 import os
 
 import numpy as np
@@ -173,3 +174,54 @@ def test_readers_on_deck_output():
     assert bed["kind"] == "BED" and bed["grains"] > 0
     runs_ = readers.read_log(os.path.join(DECK, "log.release"))
     assert runs_[-1]["atoms"] > bed["grains"]
+
+
+# --- the report, on a constructed sweep -------------------------------------------
+
+def fake_run(tmp_path, mu, seed, depth):
+    d = tmp_path / f"mu{mu}_seed{seed}"
+    d.mkdir()
+    t = np.linspace(0, 0.3, 61)
+    pen = depth * (1 - np.exp(-t / 0.05))
+    hor = 0.2 * depth * (1 - np.exp(-t / 0.03))
+    cols = {c: np.zeros_like(t) for c in readers.TRAJECTORY_COLUMNS}
+    cols.update(time=t, penetration=pen, horizontal=hor, zcm=0.1 - pen)
+    data = np.column_stack([cols[c] for c in readers.TRAJECTORY_COLUMNS])
+    head = (f"# trajectory\n# lammps 20250204 commit abc123 scale tiny seed {seed} mu {mu} R 0.0375 rhi 0.00325\n"
+            f"# {' '.join(readers.TRAJECTORY_COLUMNS)}\n")
+    p = d / "trajectory.dat"
+    p.write_text(head + "\n".join(" ".join(f"{v:.6e}" for v in row) for row in data) + "\n")
+    return {"id": d.name, "params": {"mu": mu}, "seed": seed, "status": "done", "trajectory": str(p)}
+
+
+def test_report_renders_every_figure_with_provenance(tmp_path):
+    import report
+    runs = [fake_run(tmp_path, mu, s, 0.05 + 0.01 * (0.9 - mu) + 0.001 * s) for mu in (0.25, 0.5, 0.9) for s in (1, 2, 3)]
+    (tmp_path / "manifest.json").write_text(json.dumps(
+        {"name": "fric", "scale": "tiny", "bed_policy": "per_run", "lammps": "20250204", "runs": runs}))
+    pub = tmp_path / "pub"
+    pub.mkdir()
+    # the published curve is the mu = 0.5 mean plus 1 mm: NRMSE = 1 mm / its max
+    t = np.linspace(0, 0.3, 31)
+    mean_depth = np.mean([0.05 + 0.01 * 0.4 + 0.001 * s for s in (1, 2, 3)])
+    ref = mean_depth * (1 - np.exp(-t / 0.05)) + 0.001
+    (pub / "z.csv").write_text(GOOD.split("time,value")[0].replace("ms mm", "s m") + "time,value\n"
+                               + "\n".join(f"{a},{b}" for a, b in zip(t, ref)) + "\n")
+    out = report.render(str(tmp_path), str(tmp_path / "report"), str(pub))
+    for name in ("curves", "finals", "overlay"):
+        for ext in ("png", "pdf", "caption.txt"):
+            f = os.path.join(out, f"{name}.{ext}")
+            assert os.path.getsize(f) > 0, f
+    assert "commit abc123" in open(os.path.join(out, "curves.caption.txt")).read()
+    # two panels side by side: 10 x 4 inches at 130 dpi, ink in both halves
+    import matplotlib.image as mpimg
+    img = mpimg.imread(os.path.join(out, "curves.png"))
+    assert img.shape[:2] == (520, 1300)
+    ink = img[:, :, :3].sum(axis=2) < 2.5
+    assert ink[:, :650].sum() > 1000 and ink[:, 650:].sum() > 1000
+    claims_text = open(os.path.join(out, "claims.txt")).read()
+    assert "final depth decreases as mu grows" in claims_text
+    nrmse_line = open(os.path.join(out, "nrmse.txt")).read()
+    value = float(nrmse_line.split("normalised RMSE")[1])
+    # linear interpolation of the exponential on the 61-point grid adds < 1e-5 m
+    assert value == pytest.approx(0.001 / ref.max(), rel=0.02)

@@ -88,6 +88,13 @@ def test_tiny_sweep_end_to_end_then_resume_and_redo(definition, tmp_path):
     assert os.path.isdir(os.path.join(out, "tiny", "mu0.5_seed2.bad-1"))
     assert [x["status"] for x in manifest(out)["runs"]] == ["done"] * 4
 
+    # and the report renders from the real sweep
+    rep = subprocess.run([sys.executable, os.path.join(ROOT, "analysis", "report.py"),
+                          os.path.join(out, "tiny")], capture_output=True, text=True)
+    assert rep.returncode == 0, rep.stderr
+    for name in ("curves.png", "finals.pdf", "claims.txt"):
+        assert os.path.getsize(os.path.join(out, "tiny", "report", name)) > 0
+
 
 @needs_lmp
 def test_failed_run_is_recorded_and_the_exit_status_says_so(tmp_path):
