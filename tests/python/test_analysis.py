@@ -225,3 +225,18 @@ def test_report_renders_every_figure_with_provenance(tmp_path):
     value = float(nrmse_line.split("normalised RMSE")[1])
     # linear interpolation of the exponential on the 61-point grid adds < 1e-5 m
     assert value == pytest.approx(0.001 / ref.max(), rel=0.02)
+
+
+def test_error_vs_cost_plot(tmp_path):
+    import error_vs_cost
+    p = tmp_path / "ladder.csv"
+    p.write_text("setting,wall_s,nrmse_z,nrmse_x,scatter_z,scatter_x\n"
+                 "reference,3600,0,0,0.012,0.020\nE/10,1100,0.008,0.015,0.012,0.020\n"
+                 "E/100,350,0.02,0.03,0.012,0.02\n")
+    rows = error_vs_cost.read_table(str(p))
+    assert [r["setting"] for r in rows] == ["reference", "E/10", "E/100"]
+    out = error_vs_cost.plot(rows, str(tmp_path / "ladder.png"))
+    assert os.path.getsize(out) > 0
+    (tmp_path / "bad.csv").write_text("setting,wall\nx,1\n")
+    with pytest.raises(ValueError, match="header must be"):
+        error_vs_cost.read_table(str(tmp_path / "bad.csv"))

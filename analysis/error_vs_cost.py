@@ -1,0 +1,78 @@
+#!/usr/bin/env python3
+"""Error against run time: the fidelity ladder's log-log plot.
+
+usage: error_vs_cost.py TABLE.csv [-o FIGURE]
+
+TABLE.csv (written by the fidelity study, one row per setting):
+    setting,wall_s,nrmse_z,nrmse_x,scatter_z,scatter_x
+    reference,3600,0,0,0.012,0.020
+    E/10,1100,0.008,0.015,0.012,0.020
+wall_s: wall time of the setting's runs; nrmse_*: normalised RMSE of its mean
+z(t), x(t) against the reference; scatter_*: the seed-to-seed scatter in the
+same measure, drawn as a band for scale. The reference row (nrmse 0) is
+marked on the time axis only.
+"""
+import argparse
+import csv
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+COLUMNS = ["setting", "wall_s", "nrmse_z", "nrmse_x", "scatter_z", "scatter_x"]
+
+
+def read_table(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows or list(rows[0]) != COLUMNS:
+        raise ValueError(f"{path}: header must be {','.join(COLUMNS)}")
+    out = []
+    for r in rows:
+        try:
+            out.append({"setting": r["setting"], **{k: float(r[k]) for k in COLUMNS[1:]}})
+        except ValueError:
+            raise ValueError(f"{path}: bad number in row {r}") from None
+    return out
+
+
+def plot(rows, out, target=0.03):
+    fig, ax = plt.subplots(figsize=(6, 4.5), constrained_layout=True)
+    ref = [r for r in rows if r["nrmse_z"] == 0 and r["nrmse_x"] == 0]
+    pts = [r for r in rows if r not in ref]
+    for key, marker in (("nrmse_z", "o"), ("nrmse_x", "s")):
+        ax.loglog([r["wall_s"] for r in pts], [r[key] for r in pts], marker, label=key.replace("nrmse_", "NRMSE "))
+    for r in pts:
+        ax.annotate(r["setting"], (r["wall_s"], max(r["nrmse_z"], r["nrmse_x"])), fontsize=7)
+    scatter = max(max(r["scatter_z"], r["scatter_x"]) for r in rows)
+    ax.axhline(scatter, color="gray", ls=":", label=f"seed scatter {scatter:.3g}")
+    ax.axhline(target, color="red", ls="--", label=f"target {target}")
+    for r in ref:
+        ax.axvline(r["wall_s"], color="k", lw=0.8, label=f"reference: {r['setting']}")
+    ax.set_xlabel("wall time (s)")
+    ax.set_ylabel("normalised RMSE against the reference")
+    ax.legend(fontsize=7)
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("table")
+    ap.add_argument("-o", "--output", default=None)
+    a = ap.parse_args(argv)
+    try:
+        rows = read_table(a.table)
+    except ValueError as e:
+        print(f"error_vs_cost: {e}", file=sys.stderr)
+        return 2
+    print(plot(rows, a.output or a.table.rsplit(".", 1)[0] + ".png"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
