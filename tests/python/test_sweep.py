@@ -143,3 +143,19 @@ def test_slurm_script(definition, tmp_path):
     assert r.returncode == 0
     text = (tmp_path / "tiny" / "slurm_array.sh").read_text()
     assert "#SBATCH --array=0-3" in text and "--only \"$SLURM_ARRAY_TASK_ID\"" in text
+
+
+@needs_lmp
+def test_per_seed_bed_policy_shares_one_bed_and_relaxes_it(tmp_path):
+    p = tmp_path / "shared.toml"
+    p.write_text(TINY.replace("seeds = [1, 2]", "seeds = [1]").replace("ranks = 1", "ranks = 1\nbed_policy = \"per_seed\"")
+                 + "relax_time = 0.005\n")
+    out = str(tmp_path / "out")
+    r = sweep(str(p), out)
+    assert r.returncode == 0, r.stdout + r.stderr
+    beds = os.listdir(os.path.join(out, "tiny", "beds"))
+    assert beds == ["seed1"]
+    for mu in ("0.1", "0.5"):
+        log = open(os.path.join(out, "tiny", f"mu{mu}_seed1", "log.release")).read()
+        # the shared bed was poured with the default mu = 0.5: only mu = 0.1 relaxes it
+        assert ("relaxing the bed" in log) == (mu == "0.1"), mu
