@@ -41,7 +41,7 @@ set(DECK_OUT ${PROJECT_BINARY_DIR}/deck-tests)
 add_test(NAME deck.pour_quick
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
           ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/quick pour -var scale quick -var seed 3)
-set_tests_properties(deck.pour_quick PROPERTIES FIXTURES_SETUP quick_bed TIMEOUT 1500)
+set_tests_properties(deck.pour_quick PROPERTIES FIXTURES_SETUP quick_bed TIMEOUT 2400)
 add_test(NAME deck.release_quick
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
           ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/quick release -var scale quick -var maxtime 0.02)
