@@ -22,6 +22,8 @@ lammps_provide()
 find_package(LAMMPS CONFIG REQUIRED PATHS "${LAMMPS_PREFIX}" NO_DEFAULT_PATH)
 message(STATUS "LAMMPS ${LAMMPS_VERSION_STRING}: ${LAMMPS_LMP}")
 
+include(cmake/FindAnalysisPython.cmake)
+
 add_subdirectory(lammps-plugin)
 
 enable_testing()
@@ -29,7 +31,6 @@ add_subdirectory(tests)
 
 # `lmp` on PATH after `. build/env.sh`: the pinned LAMMPS with the plugin path set
 set(PLUGIN_DIR ${PROJECT_BINARY_DIR}/plugins)
-include(cmake/FindAnalysisPython.cmake)
 configure_file(cmake/lmp.in ${PROJECT_BINARY_DIR}/bin/lmp
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE @ONLY)
 configure_file(cmake/env.sh.in ${PROJECT_BINARY_DIR}/env.sh @ONLY)
