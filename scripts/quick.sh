@@ -14,6 +14,9 @@ ranks=${RANKS:-$(( cores < 2 ? cores : 2 ))}
 run() { if [ "$ranks" -gt 1 ]; then mpirun -np "$ranks" lmp "$@"; else lmp "$@"; fi; }
 cd "$here/inputs"
 [ -f "$out/bed.restart" ] || run -in in.pour -var scale quick -var out "$out" -log "$out/log.pour"
-run -in in.release -var bed "$out" -var scale quick -var maxtime "${MAXTIME:-0.3}" -log "$out/log.release"
+# The release stops at MAXTIME (default 0.05 s): later, as the intruder plunges,
+# a grain-intruder overlap passes half an intruder sphere's radius at every E
+# tried so far (5, 20, 50 MPa) and fix dem/guard stops the run (README).
+run -in in.release -var bed "$out" -var scale quick -var maxtime "${MAXTIME:-0.05}" -log "$out/log.release"
 "$HELESHAW_PYTHON" "$here/analysis/plot_trajectory.py" "$out/trajectory.dat" -o "$out/trajectory.png"
 echo "quick scene done: $out/trajectory.dat, $out/trajectory.png"
