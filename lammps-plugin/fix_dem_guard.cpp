@@ -80,6 +80,7 @@ void FixDemGuard::check()
   double *radius = atom->radius;
   int *mask = atom->mask;
   double mine = 0.0;
+  int wi = -1, wj = -1;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int *jlist = list->firstneigh[i];
@@ -90,18 +91,41 @@ void FixDemGuard::check()
       const double rsum = radius[i] + radius[j];
       const double d2 = dx * dx + dy * dy + dz * dz;
       if (d2 >= rsum * rsum) continue;
-      mine = std::max(mine, (rsum - sqrt(d2)) / std::min(radius[i], radius[j]));
+      const double ov = (rsum - sqrt(d2)) / std::min(radius[i], radius[j]);
+      if (ov > mine) {
+        mine = ov;
+        wi = i;
+        wj = j;
+      }
     }
   }
   MPI_Allreduce(&mine, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
   worst_run = std::max(worst_run, worst);
-  if (worst > bound)
-    error->all(FLERR,
-               "Fix dem/guard: a contact overlaps {:.3g} of the smaller radius on step {}, past "
-               "the bound {}: the timestep is too large for the stiffness or the contacts too "
-               "soft for the load; lower the timestep (material.in: safety, dt_user) or raise "
-               "Young's modulus E",
-               worst, update->ntimestep, bound);
+  if (worst <= bound) return;
+
+  // name the pair: the rank that holds it sends IDs, types and the contact point
+  struct {
+    double value;
+    int rank;
+  } in = {mine, comm->me}, out;
+  MPI_Allreduce(&in, &out, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
+  double info[7] = {0, 0, 0, 0, 0, 0, 0};
+  if (comm->me == out.rank && wi >= 0) {
+    info[0] = atom->tag[wi];
+    info[1] = atom->tag[wj];
+    info[2] = atom->type[wi];
+    info[3] = atom->type[wj];
+    for (int k = 0; k < 3; k++) info[4 + k] = 0.5 * (x[wi][k] + x[wj][k]);
+  }
+  MPI_Bcast(info, 7, MPI_DOUBLE, out.rank, world);
+  error->all(FLERR,
+             "Fix dem/guard: a contact overlaps {:.3g} of the smaller radius on step {}, past "
+             "the bound {}: the timestep is too large for the stiffness or the contacts too "
+             "soft for the load; lower the timestep (material.in: safety, dt_user) or raise "
+             "Young's modulus E. Contact between atoms {} (type {}) and {} (type {}) at "
+             "({:.6g}, {:.6g}, {:.6g})",
+             worst, update->ntimestep, bound, (long) info[0], (int) info[2], (long) info[1],
+             (int) info[3], info[4], info[5], info[6]);
 }
 
 double FixDemGuard::compute_scalar()

@@ -33,6 +33,8 @@ TEST_F(GuardTest, StopsPastTheBoundNamingTheRemedy)
   auto msg = error_of(lmp, {"fix guard all dem/guard 10 overlap 0.3", "run 0"});
   EXPECT_NE(msg.find("overlaps 0.6 of the smaller radius"), std::string::npos) << msg;
   EXPECT_NE(msg.find("lower the timestep"), std::string::npos) << msg;
+  // it names the pair and where it is (halfway between the centres)
+  EXPECT_NE(msg.find("atoms 1 (type 1) and 2 (type 1) at (0.0047, 0.005, 0.005)"), std::string::npos) << msg;
 }
 
 TEST_F(GuardTest, BadInput)
