@@ -179,7 +179,6 @@ ComputeIntruderWall::ComputeIntruderWall(LAMMPS *lmp, int narg, char **arg) :
   tracer = 0;
   angle = angle_prev_raw = 0.0;
   rest_since = -1.0;
-  masstotal = 0.0;
   radius = 0.0;
   side = 1;
 }
@@ -274,12 +273,12 @@ void ComputeIntruderWall::take_release_state()
   imageint *image = atom->image;
   int *mask = atom->mask;
 
-  masstotal = group->mass(igroup);
+  const double masstotal = group->mass(igroup);
   double xcm[3];
   group->xcm(igroup, masstotal, xcm);
   if (!first_release_given)
     for (int d = 0; d < 3; d++) xref[d] = xcm[d];
-  for (int d = 0; d < 3; d++) origin[d] = xprev[d] = xcm[d];
+  for (int d = 0; d < 3; d++) origin[d] = xcm[d];
 
   // radius of the body about its axis, and the tracer: the atom farthest from
   // the axis (ties to the lowest ID, so any number of ranks picks the same one)
@@ -488,6 +487,4 @@ void ComputeIntruderWall::compute_vector()
   } else
     rest_since = -1.0;
   vector[REST] = (rest_since >= 0.0 && now - rest_since >= trest) ? 1.0 : 0.0;
-
-  for (int k = 0; k < 3; k++) xprev[k] = xcm[k];
 }

@@ -40,11 +40,9 @@ class ComputeIntruderWall : public Compute {
   bool invoked_first_angle;
   double xref[3];          // release centre of mass
   double origin[3];        // reference point for the sums (limits cancellation)
-  double xprev[3];
   tagint tracer;           // atom whose direction from the axis gives the angle
   double angle_prev_raw, angle;
   double rest_since;       // time the speed first fell below vrest (-1: moving)
-  double masstotal;
 
   void take_release_state();
   void check_rigid_body();
