@@ -22,6 +22,7 @@ heleshaw_gtest(test_pour_uniform)
 heleshaw_gtest(test_intruder_wall)
 heleshaw_gtest(test_intruder_body)
 heleshaw_gtest(test_dem_guard)
+heleshaw_gtest(test_impacts)
 
 # 2 ranks against 1: one executable under mpirun, a second LAMMPS on MPI_COMM_SELF
 add_executable(test_parallel test_parallel.cpp mpi_main.cpp)

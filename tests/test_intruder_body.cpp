@@ -8,7 +8,7 @@
 namespace {
 
 constexpr double R = 0.0375, H = 0.052, M = 0.255, A = 0.001;
-constexpr double CX = R, CY = 0.0275, CZ = 0.1;
+constexpr double CX = R, CY = 0.0265, CZ = 0.1;
 const double IAX = M * R * R / 2, ICR = M * (3 * R * R + H * H) / 12;
 
 class BodyTest : public LammpsTest {
@@ -17,13 +17,13 @@ class BodyTest : public LammpsTest {
   {
     const std::string dir = ::testing::TempDir();
     cmds({"units si", "atom_style sphere", "boundary f f f", "atom_modify map array",
-          "comm_modify vel yes", "region box block 0 0.15 0 0.055 0 0.2 units box",
+          "comm_modify vel yes", "region box block 0 0.15 0 0.053 0 0.2 units box",
           "create_box 2 box",
           "pair_style granular",
           "pair_coeff * * hertz/material 5e6 0.1 0.2857 tangential mindlin NULL 1.0 0.5 damping coeff_restitution",
           "neigh_modify exclude type 2 2", "variable R equal 0.0375", "variable h equal 0.052",
           "variable M equal 0.255", "variable a equal 0.001", "variable cx equal 0.0375",
-          "variable cy equal 0.0275", "variable cz equal 0.1", "variable out string " + dir,
+          "variable cy equal 0.0265", "variable cz equal 0.1", "variable out string " + dir,
           "variable Lx string " + std::to_string(lx), "variable Ly string " + std::to_string(ly),
           "include " HELESHAW_INPUTS "/intruder.in", "timestep 1e-6",
           "compute_modify thermo_temp extra/dof 0",

@@ -12,8 +12,8 @@ N=${1:-3000} W=${2:-0.08} E=${3:-5e6}
 out=${BENCH_OUT:-$here/build/bench-pour-$N}
 common=(-var N "$N" -var width "$W" -var E "$E" -var seed 1 -var height 0.30 -log none)
 # stock region: 10 cm tall, from 2 cm above the expected final bed (packing 0.6)
-zbed=$("$HELESHAW_PYTHON" -c "import math; r3=(3.25e-3**4-1e-3**4)/(4*2.25e-3); print($N*4/3*math.pi*r3/($W*0.055*0.6)+0.02)")
-quality() { "$HELESHAW_PYTHON" "$here/tests/bench/bed_quality.py" "$1" "$W" 0.055; }
+zbed=$("$HELESHAW_PYTHON" -c "import math; r3=(3.25e-3**4-1e-3**4)/(4*2.25e-3); print($N*4/3*math.pi*r3/($W*0.053*0.6)+0.02)")
+quality() { "$HELESHAW_PYTHON" "$here/tests/bench/bed_quality.py" "$1" "$W" 0.053; }
 dump_bed() {
   printf 'read_restart %s/bed.restart\nwrite_dump all custom %s/bed.dump id x y z radius modify sort id\n' "$1" "$1" > "$1/dump.in"
   lmp -in "$1/dump.in" -log none -screen none
