@@ -1,15 +1,28 @@
 /* ----------------------------------------------------------------------
    fix dem/guard
 
-   fix ID group dem/guard N overlap F
+   fix ID group dem/guard N overlap F [energy G]
 
    Every N steps, the largest normal overlap (r_i + r_j - d) / min(r_i, r_j)
    over the pair style's neighbor list, for pairs with at least one atom in
    the group. Above F the run stops with an error that names the remedy.
+   Walls are not checked: a grain pushed through a wall is lost, and
+   `thermo_modify lost error` stops that run.
+
+   energy G: also the group's mechanical energy, kinetic (translation and
+   rotation of the spheres) plus gravitational (every fix gravity). In a
+   granular system it can only rise by releasing stored elastic energy, which
+   is small, so a rise of more than G m g r_max above its lowest value in the
+   run (m the group's mass, r_max its largest radius: lifting every grain by
+   G largest radii) means the integration creates energy, and the run stops.
+   The lowest value restarts whenever the atom count changes (a pour inserts
+   grains, with their energy). Needs fix gravity.
+
    Scalar: the largest overlap at the last check; vector: [1] same,
-   [2] the largest in the run so far. Cost: one pass over the neighbor list
-   every N steps and one MPI_Allreduce. Walls are not checked: a grain pushed
-   through a wall is lost, and `thermo_modify lost error` stops that run.
+   [2] the largest in the run so far, [3] the mechanical energy (J) and
+   [4] its rise above the run's lowest value (J) at the last check (0 without
+   energy). Cost: one pass over the neighbor list and one over the group's
+   atoms every N steps, and three MPI_Allreduce.
 ------------------------------------------------------------------------- */
 
 #include "fix_dem_guard.h"
@@ -18,6 +31,8 @@
 #include "comm.h"
 #include "error.h"
 #include "force.h"
+#include "group.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "pair.h"
@@ -32,7 +47,8 @@ using namespace FixConst;
 
 FixDemGuard::FixDemGuard(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
 {
-  if (narg != 6) error->all(FLERR, "Illegal fix dem/guard command: fix ID group dem/guard N overlap F");
+  if (narg != 6 && narg != 8)
+    error->all(FLERR, "Illegal fix dem/guard command: fix ID group dem/guard N overlap F [energy G]");
   nevery = utils::inumeric(FLERR, arg[3], false, lmp);
   if (nevery < 1) error->all(FLERR, "Fix dem/guard N must be >= 1 (steps), got {}", arg[3]);
   if (strcmp(arg[4], "overlap") != 0)
@@ -41,13 +57,24 @@ FixDemGuard::FixDemGuard(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
   if (bound <= 0.0 || bound >= 1.0)
     error->all(FLERR, "Fix dem/guard overlap must be in (0, 1) (fraction of the smaller radius), got {}",
                bound);
+  energy_bound = 0.0;
+  if (narg == 8) {
+    if (strcmp(arg[6], "energy") != 0)
+      error->all(FLERR, "Fix dem/guard: expected keyword energy, got {}", arg[6]);
+    energy_bound = utils::numeric(FLERR, arg[7], false, lmp);
+    if (energy_bound <= 0.0)
+      error->all(FLERR, "Fix dem/guard energy must be > 0 (largest radii the group could be lifted by), got {}",
+                 arg[7]);
+  }
   if (!atom->radius_flag) error->all(FLERR, "Fix dem/guard requires atom style sphere");
   scalar_flag = 1;
   vector_flag = 1;
-  size_vector = 2;
+  size_vector = 4;
   global_freq = nevery;
   extscalar = extvector = 0;
   worst = worst_run = 0.0;
+  emech = erise = emin = 0.0;
+  natoms_last = -1;
 }
 
 int FixDemGuard::setmask()
@@ -58,6 +85,18 @@ int FixDemGuard::setmask()
 void FixDemGuard::init()
 {
   if (!force->pair) error->all(FLERR, "Fix dem/guard needs a pair style (pair granular)");
+  // gravity: the sum of every fix gravity's acceleration vector
+  gvec[0] = gvec[1] = gvec[2] = 0.0;
+  if (energy_bound > 0.0) {
+    auto gravities = modify->get_fix_by_style("^gravity");
+    if (gravities.empty()) error->all(FLERR, "Fix dem/guard energy needs fix gravity (its energy scale is m g r)");
+    for (auto *f : gravities) {
+      int dim = 0;
+      auto *g = static_cast<double *>(f->extract("gvec", dim));
+      if (g)
+        for (int k = 0; k < 3; k++) gvec[k] += g[k];
+    }
+  }
 }
 
 void FixDemGuard::setup(int)
@@ -65,6 +104,7 @@ void FixDemGuard::setup(int)
   // the pair style's neighbor list exists from the setup of the run on
   if (!force->pair->list) error->all(FLERR, "Fix dem/guard needs a pair style with a neighbor list");
   worst_run = 0.0;
+  natoms_last = -1;
   check();
 }
 
@@ -101,7 +141,51 @@ void FixDemGuard::check()
   }
   MPI_Allreduce(&mine, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
   worst_run = std::max(worst_run, worst);
-  if (worst <= bound) return;
+  if (worst > bound) overlap_error(mine, wi, wj);
+  if (energy_bound > 0.0) check_energy();
+}
+
+void FixDemGuard::check_energy()
+{
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  double *radius = atom->radius, *rmass = atom->rmass;
+  int *mask = atom->mask;
+  double local[3] = {0.0, 0.0, 0.0}, rmax = 0.0;    // energy, mass; largest radius
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double m = rmass[i], inertia = 0.4 * m * radius[i] * radius[i];
+    local[0] += 0.5 * m * (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]) +
+        0.5 * inertia * (omega[i][0] * omega[i][0] + omega[i][1] * omega[i][1] + omega[i][2] * omega[i][2]) -
+        m * (gvec[0] * x[i][0] + gvec[1] * x[i][1] + gvec[2] * x[i][2]);
+    local[1] += m;
+    rmax = std::max(rmax, radius[i]);
+  }
+  double all[3];
+  MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(&rmax, &all[2], 1, MPI_DOUBLE, MPI_MAX, world);
+  emech = all[0];
+  if (atom->natoms != natoms_last) {
+    natoms_last = atom->natoms;
+    emin = emech;
+  }
+  emin = std::min(emin, emech);
+  erise = emech - emin;
+  const double g = sqrt(gvec[0] * gvec[0] + gvec[1] * gvec[1] + gvec[2] * gvec[2]);
+  const double allowed = energy_bound * all[1] * g * all[2];
+  if (erise > allowed)
+    error->all(FLERR,
+               "Fix dem/guard: the mechanical energy (kinetic + gravitational) of group {} rose by "
+               "{:.4g} J above its lowest value in this run ({:.6g} J) by step {}, past the bound "
+               "{:.4g} J (energy {}: lifting the group's {:.4g} kg by {} x {:.4g} m). Unless "
+               "something other than gravity drives the grains, the integration creates energy: "
+               "lower the timestep (material.in: safety, dt_user) or raise Young's modulus E",
+               group->names[igroup], erise, emin, update->ntimestep, allowed, energy_bound, all[1],
+               energy_bound, all[2]);
+}
+
+void FixDemGuard::overlap_error(double mine, int wi, int wj)
+{
+  double **x = atom->x;
 
   // name the pair: the rank that holds it sends IDs, types and the contact point
   struct {
@@ -135,5 +219,10 @@ double FixDemGuard::compute_scalar()
 
 double FixDemGuard::compute_vector(int n)
 {
-  return n == 0 ? worst : worst_run;
+  switch (n) {
+    case 0: return worst;
+    case 1: return worst_run;
+    case 2: return emech;
+    default: return erise;
+  }
 }

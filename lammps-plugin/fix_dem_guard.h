@@ -1,7 +1,8 @@
 /* -*- c++ -*- ----------------------------------------------------------
    fix dem/guard: stop a granular run whose contacts overlap past a bound
    (a timestep too large for the stiffness, or contacts too soft for the
-   load), with a message that says what to change.
+   load) or whose mechanical energy rises, with a message that says what
+   to change.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_FIX_DEM_GUARD_H
@@ -25,7 +26,13 @@ class FixDemGuard : public Fix {
   double bound;       // largest allowed overlap / smaller radius
   double worst;       // largest at the last check
   double worst_run;   // largest in this run
+  double energy_bound;    // allowed rise of the mechanical energy, in m g r_max (0: off)
+  double gvec[3];         // gravitational acceleration, all fix gravity
+  double emech, emin, erise;    // energy at the last check, lowest in the run, rise (J)
+  bigint natoms_last;     // atom count when emin was set
   void check();
+  void check_energy();
+  void overlap_error(double, int, int);
 };
 
 }    // namespace LAMMPS_NS

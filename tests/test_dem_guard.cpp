@@ -37,6 +37,69 @@ TEST_F(GuardTest, StopsPastTheBoundNamingTheRemedy)
   EXPECT_NE(msg.find("atoms 1 (type 1) and 2 (type 1) at (0.0047, 0.005, 0.005)"), std::string::npos) << msg;
 }
 
+// A grain above a floor, under gravity: its mechanical energy m g z + m v^2 / 2
+class EnergyGuardTest : public LammpsTest {
+ protected:
+  void falling_grains()
+  {
+    cmds({"units si", "atom_style sphere", "boundary f f f", "comm_modify vel yes",
+          "region box block 0 0.02 0 0.02 0 0.05 units box", "create_box 1 box",
+          "create_atoms 1 single 0.005 0.01 0.03 units box",
+          "create_atoms 1 single 0.015 0.01 0.03 units box", "set type 1 diameter 0.002",
+          "set type 1 density 14", "pair_style granular", "pair_coeff * * " + CONTACT,
+          "fix floor all wall/gran granular " + CONTACT + " zplane 0 NULL",
+          "fix integrate all nve/sphere", "fix gravity all gravity 9.81 vector 0 0 -1",
+          "timestep 1e-6"});
+  }
+};
+
+TEST_F(EnergyGuardTest, FreeFallAndABounceKeepTheEnergy)
+{
+  falling_grains();
+  // 0.1 s: 3 cm of free fall, then bounces on the floor (e = 0.1): energy
+  // only lost. Bound 0.01: 1 % of lifting the grains by one radius, 3 orders
+  // of magnitude above Verlet's round-off on this fall
+  cmds({"fix guard all dem/guard 100 overlap 0.9 energy 0.01", "run 100000"});
+  const double m = 2 * 4.0 / 3.0 * M_PI * 1e-9 * 14;
+  // the energy lost in the bounces: below m g 0.03 at the start
+  EXPECT_LT(evaluate("f_guard[3]"), m * 9.81 * 0.03);
+  EXPECT_GE(evaluate("f_guard[4]"), 0.0);
+  EXPECT_LT(evaluate("f_guard[4]"), 0.01 * m * 9.81 * 1e-3);
+}
+
+TEST_F(EnergyGuardTest, StopsWhenEnergyIsCreated)
+{
+  falling_grains();
+  // an upward push the guard knows nothing about: 2x the weight lifts the
+  // grains, the energy rises past lifting them by one radius within ms
+  const double weight = 4.0 / 3.0 * M_PI * 1e-9 * 14 * 9.81;
+  auto msg = error_of(lmp, {"fix push all addforce 0 0 " + num(2 * weight),
+                            "fix guard all dem/guard 100 overlap 0.9 energy 1", "run 100000"});
+  EXPECT_NE(msg.find("mechanical energy (kinetic + gravitational) of group all rose by"), std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("lower the timestep"), std::string::npos) << msg;
+  // m g r for the two grains: 2 x 5.86e-8 kg x 9.81 x 1e-3 m = 1.15e-9 J
+  EXPECT_NE(msg.find("past the bound 1.151e-09 J"), std::string::npos) << msg;
+}
+
+TEST_F(EnergyGuardTest, ATooLargeTimestepIsStopped)
+{
+  falling_grains();
+  // the grains start 1.6 um into the floor and dt is 5x the contact's
+  // duration: the contact throws them up with more energy than they had
+  cmds({"set type 1 z 0.0009984", "velocity all set 0 0 0", "timestep 1.5e-4"});
+  auto msg = error_of(lmp, {"fix guard all dem/guard 1 overlap 0.99 energy 1", "run 20000"});
+  EXPECT_NE(msg.find("rose by"), std::string::npos) << msg;
+}
+
+TEST_F(EnergyGuardTest, NeedsGravity)
+{
+  falling_grains();
+  cmd("unfix gravity");
+  auto msg = error_of(lmp, {"fix guard all dem/guard 100 overlap 0.9 energy 1", "run 0"});
+  EXPECT_NE(msg.find("energy needs fix gravity"), std::string::npos) << msg;
+}
+
 TEST_F(GuardTest, BadInput)
 {
   pair_of_spheres();
@@ -45,6 +108,10 @@ TEST_F(GuardTest, BadInput)
   EXPECT_NE(error_of(lmp, {"fix guard all dem/guard 10 overlap 1.5"}).find("overlap must be in (0, 1)"),
             std::string::npos);
   EXPECT_NE(error_of(lmp, {"fix guard all dem/guard 10 lap 0.3"}).find("expected keyword overlap"),
+            std::string::npos);
+  EXPECT_NE(error_of(lmp, {"fix guard all dem/guard 10 overlap 0.3 energy 0"}).find("energy must be > 0"),
+            std::string::npos);
+  EXPECT_NE(error_of(lmp, {"fix guard all dem/guard 10 overlap 0.3 enrgy 1"}).find("expected keyword energy"),
             std::string::npos);
 }
 
