@@ -49,6 +49,26 @@ add_test(NAME deck.release_quick
 set_tests_properties(deck.release_quick PROPERTIES FIXTURES_REQUIRED quick_bed
   FIXTURES_SETUP quick_release TIMEOUT 1500)
 
+# Stiff and extreme scenes (stability issue): a tiny bed, switched to
+# E = 50 GPa and e = 0.05 with mu = 0.9 and with mu = 0.05, relaxed 0.5 ms and
+# released for 1 ms. The guards (lost atoms, overlap past 0.3 of the smaller
+# radius, mechanical energy rising) stop the run, and so fail the test, if
+# the step rule does not hold at this stiffness.
+add_test(NAME deck.pour_tiny
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
+          ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/tiny pour -var scale tiny -var seed 1)
+set_tests_properties(deck.pour_tiny PROPERTIES FIXTURES_SETUP tiny_bed TIMEOUT 600)
+foreach(mu 0.9 0.05)
+  add_test(NAME deck.release_stiff_mu${mu}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
+            ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/stiff_mu${mu} release -var scale tiny
+            -var E 5e10 -var e 0.05 -var mu ${mu} -var overlap_max 0.3 -var relax_time 0.0005
+            -var maxtime 0.001 -var dt_out 1e-4)
+  set_tests_properties(deck.release_stiff_mu${mu} PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 1200
+    ENVIRONMENT "BED_FROM=${DECK_OUT}/tiny"
+    PASS_REGULAR_EXPRESSION "RELEASE time 0.0010 s .* max_overlap 0\\.[0-2]")
+endforeach()
+
 # Python analysis (pytest), also on the files the deck tests wrote
 add_test(NAME python.analysis
   COMMAND ${HELESHAW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)

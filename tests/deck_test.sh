@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Run a deck through the project's lmp wrapper and check what it must leave.
 # usage: deck_test.sh LMP INPUTS_DIR OUT_DIR pour|release [-var ...]
+# BED_FROM=DIR: release into a copy of the bed in DIR (OUT_DIR gets the copy),
+# so several releases can share one bed and run at the same time.
 set -euo pipefail
 lmp=$1 inputs=$2 out=$3 what=$4
 shift 4
@@ -16,6 +18,7 @@ case $what in
     grep -q "lammps 20250204" "$out/bed.summary" || { echo "FAIL: no LAMMPS version in summary"; exit 1; }
     ;;
   release)
+    [ -n "${BED_FROM:-}" ] && cp "$BED_FROM"/bed.restart "$BED_FROM"/bed.params.in "$out"/
     rm -f "$out/trajectory.dat" "$out/release.summary"
     "$lmp" -in in.release -var bed "$out" -log "$out/log.release" "$@" > /dev/null
     test -s "$out/trajectory.dat" || { echo "FAIL: no trajectory.dat"; exit 1; }
