@@ -20,6 +20,8 @@
      15-17 total force exerted by the grains on the intruder
      18    number of grains touching the intruder
      19    1 if the intruder is at rest (speed < vrest for a time trest), else 0
+     20    wall-clock seconds spent in this compute so far, mean over the ranks
+           (for the overhead benchmark: its share of the run's loop time)
 
    Keywords:
      wall xlo|xhi|ylo|yhi  a box face, or  wall x|y POS  a plane  (required)
@@ -44,12 +46,14 @@
 #include "sphere_bins.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "domain.h"
 #include "error.h"
 #include "fix.h"
 #include "group.h"
 #include "math_const.h"
 #include "modify.h"
+#include "platform.h"
 #include "update.h"
 
 #include <algorithm>
@@ -62,13 +66,13 @@ using MathConst::MY_PI;
 
 enum {
   XCM = 0, HORIZ = 3, PENETRATION, VCM, ANGLE = 8, OMEGA, GAP, FWALL, FGRAIN = 14,
-  NTOUCH = 17, REST, NVALUES
+  NTOUCH = 17, REST, SECONDS, NVALUES
 };
 
 // the sums reduced every call
 enum {
   S_MASS = 0, S_MX = 1, S_MV = 4, S_L = 7, S_XX = 10, S_F = 16, S_FWALL = 19, S_FWALLS = 22,
-  S_FGRAV = 25, S_TRACER = 28, S_TRACER_N = 31, S_TOUCH, S_N
+  S_FGRAV = 25, S_TRACER = 28, S_TRACER_N = 31, S_TOUCH, S_SECONDS, S_N
 };
 
 static const char *const KEYWORDS[] = {"wall", "axis", "radius", "walls", "rest", "release"};
@@ -366,6 +370,7 @@ double ComputeIntruderWall::count_touching()
 
 void ComputeIntruderWall::compute_vector()
 {
+  const double t_start = platform::walltime();
   invoked_vector = update->ntimestep;
   if (first) take_release_state();
 
@@ -413,6 +418,8 @@ void ComputeIntruderWall::compute_vector()
     }
   }
   s[S_TOUCH] = count_touching();
+  // this rank's time in the compute: earlier calls, and this one up to here
+  s[S_SECONDS] = seconds + platform::walltime() - t_start;
 
   double all[S_N];
   MPI_Allreduce(s, all, S_N, MPI_DOUBLE, MPI_SUM, world);
@@ -487,4 +494,6 @@ void ComputeIntruderWall::compute_vector()
   } else
     rest_since = -1.0;
   vector[REST] = (rest_since >= 0.0 && now - rest_since >= trest) ? 1.0 : 0.0;
+  vector[SECONDS] = all[S_SECONDS] / comm->nprocs;
+  seconds += platform::walltime() - t_start;
 }

@@ -43,6 +43,7 @@ class ComputeIntruderWall : public Compute {
   tagint tracer;           // atom whose direction from the axis gives the angle
   double angle_prev_raw, angle;
   double rest_since;       // time the speed first fell below vrest (-1: moving)
+  double seconds = 0.0;    // wall-clock time spent in compute_vector on this rank
 
   void take_release_state();
   void check_rigid_body();

@@ -40,6 +40,7 @@
 #include "random_park.h"
 #include "region.h"
 #include "timer.h"
+#include "platform.h"
 #include "update.h"
 
 #include <algorithm>
@@ -55,7 +56,7 @@ static constexpr double EPSILON = 0.001;
 static constexpr int MAXWAIT_PERIODS = 20;
 
 enum { PERIOD_FALL, PERIOD_TIME, PERIOD_STEPS };
-enum { NINSERTED, NBATCH, SURFACE, ZONE_BOTTOM, KE, DONE, NVECTOR };
+enum { NINSERTED, NBATCH, SURFACE, ZONE_BOTTOM, KE, DONE, SECONDS, NVECTOR };
 
 /* ---------------------------------------------------------------------- */
 
@@ -388,6 +389,14 @@ void FixPourUniform::setup_pre_exchange()
 void FixPourUniform::pre_exchange()
 {
   if (next_reneighbor != update->ntimestep) return;
+  const double t_start = platform::walltime();
+  next_batch_now();
+  seconds += platform::walltime() - t_start;
+}
+
+// the batch due on this step: surface, zone, then insertion or a wait
+void FixPourUniform::next_batch_now()
+{
 
   update_surface();
   const double ztop = zone_bottom() + thickness;
@@ -636,6 +645,13 @@ double FixPourUniform::kinetic_energy()
 
 void FixPourUniform::end_of_step()
 {
+  const double t_start = platform::walltime();
+  check_state();
+  seconds += platform::walltime() - t_start;
+}
+
+void FixPourUniform::check_state()
+{
   update_surface();
   ke_last = kinetic_energy();
   if (ke_stop < 0.0 || done || ninserted < ntotal) return;
@@ -690,6 +706,11 @@ double FixPourUniform::compute_vector(int n)
     case ZONE_BOTTOM: return zone_bottom();
     case KE: return ke_last;
     case DONE: return done;
+    case SECONDS: {
+      double all = 0.0;
+      MPI_Allreduce(&seconds, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+      return all / comm->nprocs;
+    }
   }
   return 0.0;
 }

@@ -30,6 +30,10 @@ class FixPourUniform : public Fix {
   void restart(char *) override;
 
  private:
+  void next_batch_now();
+  void check_state();
+  double seconds = 0.0;    // wall-clock time spent in the fix's own work on this rank
+
   // settings
   bigint ntotal;           // grains to insert in all
   int ntype, seed;

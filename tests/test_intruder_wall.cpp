@@ -155,6 +155,20 @@ TEST_F(IntruderTest, AtRestFlagNeedsTheWholeWindow)
   EXPECT_EQ(c(19), 0.0);
 }
 
+// Its own cost, for the overhead benchmark: positive, and at most the run's time
+TEST_F(IntruderTest, ReportsTheTimeItSpends)
+{
+  scene();
+  cmds({"compute intr intruder intruder/wall wall xlo axis y",
+        "thermo_style custom step c_intr[20]", "thermo 1"});
+  cmd("variable w0 timer");
+  cmd("run 200");
+  cmd("variable w1 timer");
+  const double spent = c(20), run = evaluate("v_w1-v_w0");
+  EXPECT_GT(spent, 0.0);
+  EXPECT_LT(spent, run);
+}
+
 // Periodic along the axis: a body across the y boundary is one body, not two
 // halves a box apart (the compute unwraps with image flags, as xcm() does).
 TEST_F(IntruderTest, BodyAcrossAPeriodicBoundary)

@@ -110,6 +110,19 @@ TEST_F(PourTest, InsertsExactlyNWithoutOverlapsInsideTheCell)
 // Kolmogorov-Smirnov against U(rlo, rhi) at significance 1 %: the critical
 // distance is 1.628 / sqrt(n) for large n. A correct sampler fails 1 run in
 // 100 seeds; the seed is fixed, so the test is deterministic.
+// Its own cost, for the overhead benchmark: positive, and at most the run's
+// time (this run inserts 3000 grains, most of the fix's work)
+TEST_F(PourTest, ReportsTheTimeItSpends)
+{
+  cell(0.2, 0.05, 0.3);
+  pour("3000", "count 3000 thickness 0.2 gap 0 attempts 200");
+  cmd("variable w0 timer");
+  cmd("run 10");
+  cmd("variable w1 timer");
+  EXPECT_GT(f_pour(7), 0.0);
+  EXPECT_LT(f_pour(7), evaluate("v_w1-v_w0"));
+}
+
 TEST_F(PourTest, RadiiAreUniformKolmogorovSmirnov)
 {
   cell(0.2, 0.05, 0.3);
