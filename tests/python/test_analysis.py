@@ -9,6 +9,7 @@ import averaging
 import claims
 import published
 import readers
+import study_cost
 
 HERE = os.path.dirname(__file__)
 
@@ -174,6 +175,28 @@ def test_readers_on_deck_output():
     assert bed["kind"] == "BED" and bed["grains"] > 0
     runs_ = readers.read_log(os.path.join(DECK, "log.release"))
     assert runs_[-1]["atoms"] > bed["grains"]
+
+
+@pytest.mark.skipif(not DECK, reason="run under CTest after the deck tests")
+def test_study_cost_timestep_rule_is_the_decks():
+    # the deck prints its rule's step with 4 digits; the quick preset: E 50 MPa, e_tol 0.15
+    line = next(l for l in open(os.path.join(DECK, "log.pour")) if l.startswith("timestep rule:"))
+    printed = float(line.split("chosen ")[1].split()[0])
+    assert study_cost.timestep_rule(5e7, 0.1, e_tol=0.15) == pytest.approx(printed, rel=1e-3)
+
+
+def test_study_cost_arithmetic(tmp_path):
+    # 2 procs x 10 s over 1000 steps x 20000 atoms = 1e-6 core-s per atom-step
+    release = write(tmp_path, "log.release", "Loop time of 1 on 2 procs for 10 steps with 100 atoms\n"
+                    "Loop time of 10 on 2 procs for 1000 steps with 20000 atoms\n")
+    assert study_cost.per_atom_step(readers.read_log(release)[-1:]) == pytest.approx(1e-6)
+    rows = study_cost.study(1e-6, 0.0, 1.0, 8000, 0.15, 1.0, [("p", None, 0.02)])
+    dt = study_cost.timestep_rule(5e9, 0.1, 0.02)
+    assert rows[0]["dt"] == dt
+    # one release: 1 s / dt steps x (1e5 + 12480) atoms x 1e-6 core-s, in hours
+    assert rows[0]["release_h"] == pytest.approx(1.0 / dt * 112480 * 1e-6 / 3600)
+    # the restitution bound binds at e = 0.1 and sets dt = e_tol e t_hertz / 0.3
+    assert study_cost.timestep_rule(5e9, 0.1, 1e9) > 3 * dt
 
 
 # --- the report, on a constructed sweep -------------------------------------------
