@@ -14,9 +14,9 @@ ranks=${RANKS:-$(( cores < 2 ? cores : 2 ))}
 run() { if [ "$ranks" -gt 1 ]; then mpirun -np "$ranks" lmp "$@"; else lmp "$@"; fi; }
 cd "$here/inputs"
 [ -f "$out/bed.restart" ] || run -in in.pour -var scale quick -var out "$out" -log "$out/log.pour"
-# The release stops at MAXTIME (default 0.05 s): later, as the intruder plunges,
-# a grain-intruder overlap passes half an intruder sphere's radius at every E
-# tried so far (5, 20, 50 MPa) and fix dem/guard stops the run (README).
-run -in in.release -var bed "$out" -var scale quick -var maxtime "${MAXTIME:-0.05}" -log "$out/log.release"
+# The release stops at MAXTIME (default 0.15 s): the quick bed is 90 mm deep and
+# the intruder 75 mm across; at about 0.17 s it lands on grains lying on the floor,
+# which overlap it past the guard bound at this soft E (README, Known limits).
+run -in in.release -var bed "$out" -var scale quick -var maxtime "${MAXTIME:-0.15}" -log "$out/log.release"
 "$HELESHAW_PYTHON" "$here/analysis/plot_trajectory.py" "$out/trajectory.dat" -o "$out/trajectory.png"
 echo "quick scene done: $out/trajectory.dat, $out/trajectory.png"
