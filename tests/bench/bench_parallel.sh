@@ -36,7 +36,7 @@ wait
 step[pa]=$(per_step "$out/pair-a/log.release") step[pb]=$(per_step "$out/pair-b/log.release")
 
 py() { "$HELESHAW_PYTHON" -c "print(f'{$1:.3g}')"; }
-echo "release parallel efficiency ($(date -u +%Y-%m-%dT%H:%MZ), commit ${HELESHAW_COMMIT:-?}, bed $bed, $t s)"
+echo "release parallel efficiency ($(date -u +%Y-%m-%dT%H:%MZ), commit $(git -C "$here" rev-parse --short HEAD), bed $bed, $t s)"
 echo "1 rank:                          $(py "${step[np1]}") s/step"
 echo "2 ranks, 2x1x1:                  $(py "${step[x]}") s/step, speed-up $(py "${step[np1]}/${step[x]}")"
 echo "2 ranks, 1x1x2:                  $(py "${step[z]}") s/step, speed-up $(py "${step[np1]}/${step[z]}")"

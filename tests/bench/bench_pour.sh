@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Benchmark: the same bed (N, cell, contact model, timestep, stop criterion)
 # prepared with fix pour/uniform (inputs/in.pour: the defaults, and a
-# low-flux setting) and with stock fix pour from a region above the final bed
+# dense setting: a fifth of the flux at 2.5 m/s) and with stock fix pour from a region above the final bed
 # (in.pour_stock), one after the other in one invocation; prints wall times,
 # their ratios, bulk packing fraction and largest overlap of every bed.
 # usage: tests/bench/bench_pour.sh [N] [WIDTH] [E]   (defaults 3000 0.08 5e6)
@@ -20,9 +20,9 @@ dump_bed() {
 }
 cd "$here/inputs"
 declare -A wall
-for variant in default lowflux; do
+for variant in default dense; do
   d="$out/uniform-$variant"; mkdir -p "$d"
-  extra=(); [ "$variant" = lowflux ] && extra=(-var pour_volfrac 0.05)
+  extra=(); [ "$variant" = dense ] && extra=(-var pour_volfrac 0.05 -var pour_vz 2.5)
   lmp -in in.pour "${common[@]}" "${extra[@]}" -var out "$d" > "$d/screen" 2>&1
   dump_bed "$d"
   wall[$variant]=$(grep -o "walltime [0-9.]*" "$d/bed.summary" | awk '{print $2}')
@@ -30,11 +30,11 @@ done
 mkdir -p "$out/stock"
 lmp -in "$here/tests/bench/in.pour_stock" "${common[@]}" -var out "$out/stock" -var region_lo "$zbed" > "$out/stock/screen" 2>&1
 ts=$(grep -o "walltime [0-9.]*" "$out/stock/stock.summary" | awk '{print $2}')
-echo "N $N width $W E $E (one invocation, $(date -u +%Y-%m-%dT%H:%MZ), commit ${HELESHAW_COMMIT:-?})"
-for variant in default lowflux; do
+echo "N $N width $W E $E (one invocation, $(date -u +%Y-%m-%dT%H:%MZ), commit $(git -C "$here" rev-parse --short HEAD))"
+for variant in default dense; do
   echo "pour/uniform $variant: wall ${wall[$variant]} s; $(quality "$out/uniform-$variant/bed.dump")"
 done
 echo "stock fix pour:       wall $ts s; $(quality "$out/stock/bed.dump")"
-for variant in default lowflux; do
+for variant in default dense; do
   echo "wall-time ratio stock / pour/uniform $variant: $("$HELESHAW_PYTHON" -c "print(f'{$ts/${wall[$variant]}:.2f}')")"
 done

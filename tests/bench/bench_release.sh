@@ -40,7 +40,7 @@ d="$out/shell-every-step"; mkdir -p "$d" && cp "$bed"/bed.restart "$bed"/bed.par
 dt=$(grep "^timestep rule" "$out/shell-exclude-yes/log.release" | head -1 | grep -o "chosen [0-9.e+-]*" | awk "{print \$2}")
 run -in in.release -var bed "$d" -var maxtime "$t" -var dt_out "$dt" -log "$d/log.release" > "$d/screen" 2>&1
 
-echo "release step cost ($(date -u +%Y-%m-%dT%H:%MZ), commit ${HELESHAW_COMMIT:-?}, $ranks rank(s), bed $bed, $t s)"
+echo "release step cost ($(date -u +%Y-%m-%dT%H:%MZ), commit $(git -C "$here" rev-parse --short HEAD), $ranks rank(s), bed $bed, $t s)"
 printf "%-28s %14s %14s %12s %12s\n" variant "s/step" "MB/rank(max)" "time ratio" "mem ratio"
 for v in full:no full:yes shell:no shell:yes; do
   printf "%-28s %14s %14s %12s %12s\n" "${v%:*} body, exclude ${v#*:}" "${step[$v]}" "${mem[$v]}" \
