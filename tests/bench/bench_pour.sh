@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Benchmark: the same bed (N, cell, contact model, timestep, stop criterion)
-# prepared with fix pour/uniform (inputs/in.pour: the defaults, and a
-# dense setting: a fifth of the flux at 2.5 m/s) and with stock fix pour from a region above the final bed
-# (in.pour_stock), one after the other in one invocation; prints wall times,
+# prepared with fix pour/uniform (inputs/in.pour: the defaults, and a dense
+# setting: a quarter of the volume fraction, at 2.5 m/s) and with stock fix
+# pour from a region above the final bed (in.pour_stock), one after the
+# other in one invocation; prints wall times,
 # their ratios, bulk packing fraction and largest overlap of every bed.
 # usage: tests/bench/bench_pour.sh [N] [WIDTH] [E]   (defaults 3000 0.08 5e6)
 set -euo pipefail
