@@ -6,15 +6,20 @@ namespace {
 
 class GuardTest : public LammpsTest {
  protected:
-  // two 1 mm spheres whose centres are 1.4 mm apart: overlap 0.6 mm = 0.6 r
-  void pair_of_spheres()
+  // two 1 mm grains (density 14) at the given centres in a box [0, hi]
+  void two_grains(const std::string &hi, const std::string &a, const std::string &b)
   {
     cmds({"units si", "atom_style sphere", "boundary f f f", "comm_modify vel yes",
-          "region box block 0 0.01 0 0.01 0 0.01 units box", "create_box 1 box",
-          "create_atoms 1 single 0.004 0.005 0.005 units box",
-          "create_atoms 1 single 0.0054 0.005 0.005 units box", "set type 1 diameter 0.002",
-          "set type 1 density 14", "pair_style granular", "pair_coeff * * " + CONTACT,
-          "fix integrate all nve/sphere", "timestep 1e-7"});
+          "region box block 0 " + hi + " units box", "create_box 1 box",
+          "create_atoms 1 single " + a + " units box", "create_atoms 1 single " + b + " units box",
+          "set type 1 diameter 0.002", "set type 1 density 14", "pair_style granular",
+          "pair_coeff * * " + CONTACT, "fix integrate all nve/sphere"});
+  }
+  // centres 1.4 mm apart: overlap 0.6 mm = 0.6 r
+  void pair_of_spheres()
+  {
+    two_grains("0.01 0 0.01 0 0.01", "0.004 0.005 0.005", "0.0054 0.005 0.005");
+    cmd("timestep 1e-7");
   }
 };
 
@@ -37,19 +42,14 @@ TEST_F(GuardTest, StopsPastTheBoundNamingTheRemedy)
   EXPECT_NE(msg.find("atoms 1 (type 1) and 2 (type 1) at (0.0047, 0.005, 0.005)"), std::string::npos) << msg;
 }
 
-// A grain above a floor, under gravity: its mechanical energy m g z + m v^2 / 2
-class EnergyGuardTest : public LammpsTest {
+// Two grains 3 cm above a floor, under gravity: energy m g z + m v^2 / 2
+class EnergyGuardTest : public GuardTest {
  protected:
   void falling_grains()
   {
-    cmds({"units si", "atom_style sphere", "boundary f f f", "comm_modify vel yes",
-          "region box block 0 0.02 0 0.02 0 0.05 units box", "create_box 1 box",
-          "create_atoms 1 single 0.005 0.01 0.03 units box",
-          "create_atoms 1 single 0.015 0.01 0.03 units box", "set type 1 diameter 0.002",
-          "set type 1 density 14", "pair_style granular", "pair_coeff * * " + CONTACT,
-          "fix floor all wall/gran granular " + CONTACT + " zplane 0 NULL",
-          "fix integrate all nve/sphere", "fix gravity all gravity 9.81 vector 0 0 -1",
-          "timestep 1e-6"});
+    two_grains("0.02 0 0.02 0 0.05", "0.005 0.01 0.03", "0.015 0.01 0.03");
+    cmds({"fix floor all wall/gran granular " + CONTACT + " zplane 0 NULL",
+          "fix gravity all gravity 9.81 vector 0 0 -1", "timestep 1e-6"});
   }
 };
 
