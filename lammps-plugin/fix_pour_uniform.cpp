@@ -37,10 +37,10 @@
 #include "math_const.h"
 #include "memory.h"
 #include "modify.h"
+#include "platform.h"
 #include "random_park.h"
 #include "region.h"
 #include "timer.h"
-#include "platform.h"
 #include "update.h"
 
 #include <algorithm>
@@ -397,7 +397,6 @@ void FixPourUniform::pre_exchange()
 // the batch due on this step: surface, zone, then insertion or a wait
 void FixPourUniform::next_batch_now()
 {
-
   update_surface();
   const double ztop = zone_bottom() + thickness;
   if (ztop > domain->boxhi[2])

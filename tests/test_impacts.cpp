@@ -22,6 +22,7 @@ constexpr double RHO = 14.0;       // grain density (paper)
 constexpr double NU = 2.0 / 7.0;
 constexpr double V = 1.0;          // impact speed = the rule's vimpact
 constexpr double YSITE = 0.5e-3;   // the shell's rows sit at y = +-0.5 mm, +-1.5 mm, ...
+constexpr double RSITE = 0.5e-3;   // radius of the shell's spheres (a / 2)
 
 enum class Target { Grain, Intruder, WallX, WallY, WallZ };
 
@@ -123,47 +124,45 @@ class ImpactTest : public LammpsTest {
     }
   }
 
+  // from the centre of the sphere the grain hits (the other grain; the top
+  // site of the shell column it falls on: x = 0, y = YSITE, z = R - a/2) to
+  // the grain's centre
+  void offset(double d[3])
+  {
+    if (target_ == Target::Grain) {
+      d[0] = evaluate("x[1]-x[2]");
+      d[1] = evaluate("y[1]-y[2]");
+      d[2] = evaluate("z[1]-z[2]");
+    } else {
+      d[0] = evaluate("x[1]-xcm(intruder,x)");
+      d[1] = evaluate("y[1]-xcm(intruder,y)") - YSITE;
+      d[2] = evaluate("z[1]-xcm(intruder,z)") - (R - RSITE);
+    }
+  }
+  bool hits_a_sphere() const { return target_ == Target::Grain || target_ == Target::Intruder; }
+  static double length(const double d[3]) { return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]); }
+
   // the unit normal from the target to the grain, now
   void normal(double n[3])
   {
     n[0] = n[1] = n[2] = 0.0;
-    switch (target_) {
-      case Target::Grain:
-      case Target::Intruder: {
-        double d[3];
-        if (target_ == Target::Grain) {
-          d[0] = evaluate("x[1]-x[2]");
-          d[1] = evaluate("y[1]-y[2]");
-          d[2] = evaluate("z[1]-z[2]");
-        } else {
-          d[0] = evaluate("x[1]-xcm(intruder,x)");
-          d[1] = evaluate("y[1]-xcm(intruder,y)") - YSITE;
-          d[2] = evaluate("z[1]-xcm(intruder,z)") - (R - 0.0005);
-        }
-        const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        for (int k = 0; k < 3; ++k) n[k] = d[k] / len;
-        break;
-      }
-      case Target::WallX: n[0] = 1.0; break;
-      case Target::WallY: n[1] = 1.0; break;
-      default: n[2] = 1.0; break;
-    }
+    if (hits_a_sphere()) {
+      offset(n);
+      const double len = length(n);
+      for (int k = 0; k < 3; ++k) n[k] /= len;
+    } else
+      n[target_ == Target::WallX ? 0 : (target_ == Target::WallY ? 1 : 2)] = 1.0;
   }
 
   // the grain's surface distance to the target (negative: overlap)
   double separation()
   {
+    if (hits_a_sphere()) {
+      double d[3];
+      offset(d);
+      return length(d) - RG - (target_ == Target::Grain ? RG : RSITE);
+    }
     switch (target_) {
-      case Target::Grain: {
-        const double dx = evaluate("x[2]-x[1]"), dy = evaluate("y[2]-y[1]"), dz = evaluate("z[2]-z[1]");
-        return std::sqrt(dx * dx + dy * dy + dz * dz) - 2 * RG;
-      }
-      case Target::Intruder: {
-        // the top site of the column the grain falls on: x = 0, y = YSITE, z = R - a/2
-        const double dx = evaluate("x[1]-xcm(intruder,x)"), dy = evaluate("y[1]-xcm(intruder,y)") - YSITE;
-        const double dz = evaluate("z[1]-xcm(intruder,z)") - (R - 0.0005);
-        return std::sqrt(dx * dx + dy * dy + dz * dz) - RG - 0.0005;
-      }
       case Target::WallX: return evaluate("x[1]") - RG;
       case Target::WallY: return evaluate("y[1]") - RG;
       default: return evaluate("z[1]") - RG;
@@ -242,7 +241,7 @@ class ImpactTest : public LammpsTest {
       rstar = RG / 2;
     } else if (target == Target::Intruder) {
       mstar = m * M / (m + M);
-      rstar = RG * 0.0005 / (RG + 0.0005);
+      rstar = RG * RSITE / (RG + RSITE);
     }
     const double estar = E / (2 * (1 - NU * NU));
     return 2.868 * std::pow(mstar * mstar / (rstar * estar * estar * V), 0.2);

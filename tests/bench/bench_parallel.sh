@@ -9,15 +9,11 @@
 # two 1-rank runs against one 2-rank run (releases per hour).
 # usage: tests/bench/bench_parallel.sh BED_DIR [SECONDS]   (default 1e-3 s)
 set -euo pipefail
-here=$(cd "$(dirname "$0")/../.." && pwd)
-. "$here/build/env.sh"
+. "$(dirname "$0")/common.sh"
 bed=$(cd "$1" && pwd) t=${2:-1e-3}
 out=${BENCH_OUT:-$here/build/bench-parallel}
 mkdir -p "$out"
-[ "$(id -u)" = 0 ] && export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 cd "$here/inputs"
-per_step() { grep "^Loop time" "$1" | tail -1 | awk '{print $4/$9}'; }
-prep() { mkdir -p "$1" && cp "$bed"/bed.restart "$bed"/bed.params.in "$1"/; }
 declare -A step
 prep "$out/np1"
 lmp -in in.release -var bed "$out/np1" -var maxtime "$t" -log "$out/np1/log.release" > /dev/null 2>&1
@@ -35,7 +31,6 @@ lmp -in in.release -var bed "$out/pair-b" -var maxtime "$t" -log "$out/pair-b/lo
 wait
 step[pa]=$(per_step "$out/pair-a/log.release") step[pb]=$(per_step "$out/pair-b/log.release")
 
-py() { "$HELESHAW_PYTHON" -c "print(f'{$1:.3g}')"; }
 echo "release parallel efficiency ($(date -u +%Y-%m-%dT%H:%MZ), commit $(git -C "$here" rev-parse --short HEAD), bed $bed, $t s)"
 echo "1 rank:                          $(py "${step[np1]}") s/step"
 echo "2 ranks, 2x1x1:                  $(py "${step[x]}") s/step, speed-up $(py "${step[np1]}/${step[x]}")"

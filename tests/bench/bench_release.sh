@@ -11,16 +11,13 @@
 # usage: tests/bench/bench_release.sh BED_DIR [SECONDS] [RANKS]
 #   BED_DIR: a bed from inputs/in.pour; SECONDS of release (default 5e-4)
 set -euo pipefail
-here=$(cd "$(dirname "$0")/../.." && pwd)
-. "$here/build/env.sh"
+. "$(dirname "$0")/common.sh"
 bed=$(cd "$1" && pwd) t=${2:-5e-4} ranks=${3:-1}
 out=${BENCH_OUT:-$here/build/bench-release}
 mkdir -p "$out"
-[ "$(id -u)" = 0 ] && export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 run() { if [ "$ranks" -gt 1 ]; then mpirun -np "$ranks" lmp "$@"; else lmp "$@"; fi; }
 cd "$here/inputs"
-# loop time per step of the last run, and the largest memory per rank (MB)
-per_step() { grep "^Loop time" "$1" | tail -1 | awk '{print $4/$9}'; }
+# the largest memory per rank (MB) of a log's last run
 memory() { grep "^Per MPI rank memory" "$1" | tail -1 | awk '{print $(NF-1)}'; }
 share() { # seconds in compute intruder/wall over the release run's loop time
   local s; s=$(grep -o "intruder_wall_s [0-9.e+-]*" "$2" | awk '{print $2}')
@@ -29,14 +26,14 @@ share() { # seconds in compute intruder/wall over the release run's loop time
 declare -A step mem
 for v in shell:yes shell:no full:yes full:no; do
   body=${v%:*} excl=${v#*:} d="$out/$body-exclude-$excl"
-  mkdir -p "$d" && cp "$bed"/bed.restart "$bed"/bed.params.in "$d"/
+  prep "$d"
   run -in in.release -var bed "$d" -var body "$body" -var exclude "$excl" -var maxtime "$t" \
       -log "$d/log.release" > "$d/screen" 2>&1
   step[$v]=$(per_step "$d/log.release")
   mem[$v]=$(memory "$d/log.release")
 done
 # the compute's share when invoked every step (fix print every step)
-d="$out/shell-every-step"; mkdir -p "$d" && cp "$bed"/bed.restart "$bed"/bed.params.in "$d"/
+d="$out/shell-every-step"; prep "$d"
 dt=$(grep "^timestep rule" "$out/shell-exclude-yes/log.release" | head -1 | grep -o "chosen [0-9.e+-]*" | awk "{print \$2}")
 run -in in.release -var bed "$d" -var maxtime "$t" -var dt_out "$dt" -log "$d/log.release" > "$d/screen" 2>&1
 
