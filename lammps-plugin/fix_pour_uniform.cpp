@@ -472,15 +472,14 @@ int FixPourUniform::zone_occupied()
   const double zlo = zone_bottom(), zhi = zlo + thickness;
   double **x = atom->x, **v = atom->v;
   int *mask = atom->mask;
-  // only grains in flight (faster than vrest) block: a resting grain that
-  // sticks up into the zone from a rough surface is bed, and new grains
-  // already avoid it (waiting for it stalled the pour for up to MAXWAIT_PERIODS)
-  const double vrest2 = vrest * vrest;
+  // only grains still falling (downwards faster than vrest) block: a resting
+  // grain that sticks up into the zone from a rough surface is bed, and a
+  // grain thrown up by an impact is no batch in flight; new grains avoid both
+  // anyway (waiting for them stalled the pour for up to MAXWAIT_PERIODS)
   int mine = 0, all = 0;
   for (int i = 0; i < atom->nlocal; i++)
     if ((mask[i] & groupbit) && x[i][2] >= zlo && x[i][2] <= zhi && x[i][0] >= fxlo &&
-        x[i][0] <= fxhi && x[i][1] >= fylo && x[i][1] <= fyhi &&
-        v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2] > vrest2) mine++;
+        x[i][0] <= fxhi && x[i][1] >= fylo && x[i][1] <= fyhi && v[i][2] < -vrest) mine++;
   MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_SUM, world);
   return all > 0;
 }

@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
 # Benchmark: the same bed (N, cell, contact model, timestep, stop criterion)
-# prepared with fix pour/uniform (inputs/in.pour: the defaults, and a dense
-# setting: a quarter of the volume fraction, at 2.5 m/s) and with stock fix
-# pour from a region above the final bed (in.pour_stock), one after the
-# other in one invocation; prints wall times,
-# their ratios, bulk packing fraction and largest overlap of every bed.
+# prepared with fix pour/uniform (inputs/in.pour's defaults, and the thick
+# batches of the first design: volfrac 0.2 of a 20 rhi zone at 1 m/s) and with
+# stock fix pour from a region above the final bed (in.pour_stock), one after
+# the other in one invocation, for each seed; prints wall times, their ratios,
+# bulk packing fraction and largest overlap of every bed, and the means over
+# the seeds (one seed's bulk packing scatters by ~0.005).
 # usage: tests/bench/bench_pour.sh [N] [WIDTH] [E]   (defaults 3000 0.08 5e6)
+#        SEEDS="1 2 3" (default "1") VARIANTS="default thick" (default both)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/../.." && pwd)
 . "$here/build/env.sh"
 N=${1:-3000} W=${2:-0.08} E=${3:-5e6}
+seeds=(${SEEDS:-1}) variants=(${VARIANTS:-default thick})
 out=${BENCH_OUT:-$here/build/bench-pour-$N}
-common=(-var N "$N" -var width "$W" -var E "$E" -var seed 1 -var height 0.30 -log none)
 # stock region: 10 cm tall, from 2 cm above the expected final bed (packing 0.6)
 zbed=$("$HELESHAW_PYTHON" -c "import math; r3=(3.25e-3**4-1e-3**4)/(4*2.25e-3); print($N*4/3*math.pi*r3/($W*0.053*0.6)+0.02)")
 quality() { "$HELESHAW_PYTHON" "$here/tests/bench/bed_quality.py" "$1" "$W" 0.053; }
@@ -19,23 +21,36 @@ dump_bed() {
   printf 'read_restart %s/bed.restart\nwrite_dump all custom %s/bed.dump id x y z radius modify sort id\n' "$1" "$1" > "$1/dump.in"
   lmp -in "$1/dump.in" -log none -screen none
 }
+walltime() { grep -o "walltime [0-9.]*" "$1" | awk '{print $2}'; }
 cd "$here/inputs"
-declare -A wall
-for variant in default dense; do
-  d="$out/uniform-$variant"; mkdir -p "$d"
-  extra=(); [ "$variant" = dense ] && extra=(-var pour_volfrac 0.05 -var pour_vz 2.5)
-  lmp -in in.pour "${common[@]}" "${extra[@]}" -var out "$d" > "$d/screen" 2>&1
-  dump_bed "$d"
-  wall[$variant]=$(grep -o "walltime [0-9.]*" "$d/bed.summary" | awk '{print $2}')
+rows=()
+for seed in "${seeds[@]}"; do
+  common=(-var N "$N" -var width "$W" -var E "$E" -var seed "$seed" -var height 0.30 -log none)
+  d="$out/s$seed/stock"; mkdir -p "$d"
+  lmp -in "$here/tests/bench/in.pour_stock" "${common[@]}" -var out "$d" -var region_lo "$zbed" > "$d/screen" 2>&1
+  ts=$(walltime "$d/stock.summary")
+  rows+=("stock $seed $ts $ts $(quality "$d/bed.dump")")
+  for variant in "${variants[@]}"; do
+    d="$out/s$seed/$variant"; mkdir -p "$d"
+    extra=(); [ "$variant" = thick ] && extra=(-var pour_volfrac 0.2 -var pour_vz 1.0 -var pour_thickness 0.065)
+    lmp -in in.pour "${common[@]}" "${extra[@]}" -var out "$d" > "$d/screen" 2>&1
+    dump_bed "$d"
+    rows+=("$variant $seed $(walltime "$d/bed.summary") $ts $(quality "$d/bed.dump")")
+  done
 done
-mkdir -p "$out/stock"
-lmp -in "$here/tests/bench/in.pour_stock" "${common[@]}" -var out "$out/stock" -var region_lo "$zbed" > "$out/stock/screen" 2>&1
-ts=$(grep -o "walltime [0-9.]*" "$out/stock/stock.summary" | awk '{print $2}')
-echo "N $N width $W E $E (one invocation, $(date -u +%Y-%m-%dT%H:%MZ), commit $(git -C "$here" rev-parse --short HEAD))"
-for variant in default dense; do
-  echo "pour/uniform $variant: wall ${wall[$variant]} s; $(quality "$out/uniform-$variant/bed.dump")"
-done
-echo "stock fix pour:       wall $ts s; $(quality "$out/stock/bed.dump")"
-for variant in default dense; do
-  echo "wall-time ratio stock / pour/uniform $variant: $("$HELESHAW_PYTHON" -c "print(f'{$ts/${wall[$variant]}:.2f}')")"
-done
+echo "N $N width $W E $E seeds ${seeds[*]} (one invocation, $(date -u +%Y-%m-%dT%H:%MZ), commit $(git -C "$here" rev-parse --short HEAD))"
+printf '%s\n' "${rows[@]}" | "$HELESHAW_PYTHON" -c '
+import sys, statistics as st
+rows = {}
+print("bed      seed   wall s stock/this  packing overlap/r")
+for line in sys.stdin:
+    f = line.split()
+    name, seed, wall, stock = f[0], f[1], float(f[2]), float(f[3])
+    phi, ovl = float(f[f.index("bulk_packing") + 1]), float(f[f.index("max_overlap_rel") + 1])
+    rows.setdefault(name, []).append((stock / wall, phi, wall))
+    print(f"{name:8s} {seed:>4s} {wall:8.1f} {stock / wall:10.2f} {phi:8.4f} {ovl:9.2e}")
+for name, r in rows.items():
+    ratio, phi = [x[0] for x in r], [x[1] for x in r]
+    sd = st.stdev(phi) if len(phi) > 1 else 0.0
+    print(f"mean {name:8s} ratio {st.mean(ratio):.2f}  packing {st.mean(phi):.4f} +- {sd:.4f}  (wall {sum(x[2] for x in r):.0f} s over {len(r)} seeds)")
+'
