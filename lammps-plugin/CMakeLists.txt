@@ -4,9 +4,11 @@ add_library(heleshawplugin MODULE
   heleshaw_plugin.cpp
   fix_pour_uniform.cpp
   fix_dem_guard.cpp
+  fix_wall_cell.cpp
   compute_intruder_wall.cpp
   sphere_bins.cpp)
-target_include_directories(heleshawplugin PRIVATE ${LAMMPS_HEADER_DIR})
+# GRANULAR: GranularModel, the contact model fix wall/cell shares with fix wall/gran
+target_include_directories(heleshawplugin PRIVATE ${LAMMPS_HEADER_DIR} ${LAMMPS_HEADER_DIR}/GRANULAR)
 target_link_libraries(heleshawplugin PRIVATE LAMMPS::lammps)
 target_compile_options(heleshawplugin PRIVATE -Wall -Wextra)
 set_target_properties(heleshawplugin PROPERTIES PREFIX "" SUFFIX ".so"

@@ -28,9 +28,14 @@
      axis x|y|z            axis of the cylinder (required, parallel to the wall)
      radius R              radius for the gap (default: measured at release,
                            largest distance of an atom's surface from the axis)
-     walls ID ...          fix wall/gran IDs with the `contacts` keyword: the
-                           first is the wall above, all are walls the intruder
-                           may touch; their forces are not grain forces
+     walls ID ...          fix wall/gran or wall/cell IDs with the `contacts`
+                           keyword: the first is the wall above, all are walls
+                           the intruder may touch; their forces are not grain
+                           forces. A fix wall/cell counts plane by plane: if it
+                           is the first, its plane on the compute's wall side
+                           is the reported wall (wall xlo: its x lo plane;
+                           wall x POS: its x plane at POS), and all its planes
+                           count towards the walls' total
      rest vrest trest      at-rest thresholds (default 1.0e-3 and 0.05, SI)
      release X Y Z         release position (default: centre of mass at the
                            first invocation; the angle counts from there)
@@ -43,6 +48,7 @@
 
 #include "compute_intruder_wall.h"
 
+#include "fix_wall_cell.h"
 #include "sphere_bins.h"
 
 #include "atom.h"
@@ -196,15 +202,45 @@ ComputeIntruderWall::~ComputeIntruderWall()
 
 void ComputeIntruderWall::init()
 {
-  wall_fixes.clear();
+  wall_cols.clear();
   for (const auto &wid : wall_ids) {
     auto fix = modify->get_fix_by_id(wid);
     if (!fix) error->all(FLERR, "Compute intruder/wall walls: no fix with ID {}", wid);
-    if (!utils::strmatch(fix->style, "^wall/gran"))
-      error->all(FLERR, "Compute intruder/wall walls: fix {} is {}, not wall/gran", wid, fix->style);
+    const bool first_wall = wall_cols.empty();
+    const bool cell = utils::strmatch(fix->style, "^wall/cell$");
+    if (!cell && !utils::strmatch(fix->style, "^wall/gran"))
+      error->all(FLERR, "Compute intruder/wall walls: fix {} is {}, not wall/gran or wall/cell", wid,
+                 fix->style);
     if (!fix->peratom_flag || fix->size_peratom_cols < 4)
       error->all(FLERR, "Compute intruder/wall walls: fix {} needs the keyword contacts", wid);
-    wall_fixes.push_back(fix);
+    if (!cell) {
+      wall_cols.push_back({fix, 0, first_wall});
+      continue;
+    }
+    // fix wall/cell: 4 columns per plane slot (xlo xhi ylo yhi zlo zhi)
+    auto wc = dynamic_cast<FixWallCell *>(fix);
+    int reported = -1;
+    if (first_wall) {
+      for (int s = 0; s < 2; s++) {
+        if (!wc->has_plane(wdim, s)) continue;
+        if (wall_face >= 0 ? s == wall_face
+                           : std::fabs(wc->plane_position(wdim, s) - wall_pos) <=
+                                 1e-12 * (1.0 + std::fabs(wall_pos)))
+          reported = 2 * wdim + s;
+      }
+      if (reported < 0)
+        error->all(FLERR,
+                   "Compute intruder/wall walls: fix wall/cell {} has no {} plane at the wall "
+                   "(wall {}): give it that plane, or list the wall's own fix first",
+                   wid, "xy"[wdim],
+                   wall_face >= 0 ? std::string(1, "xy"[wdim]) + (wall_face ? "hi" : "lo")
+                                  : std::string(1, "xy"[wdim]) + " " + std::to_string(wall_pos));
+    }
+    for (int d = 0; d < 3; d++)
+      for (int s = 0; s < 2; s++)
+        if (wc->has_plane(d, s))
+          wall_cols.push_back(
+              {fix, FixWallCell::NCOL * (2 * d + s), 2 * d + s == reported});
   }
   gravity_fixes.clear();
   gravity_vecs.clear();
@@ -401,12 +437,12 @@ void ComputeIntruderWall::compute_vector()
     s[S_XX + 3] += m * u[0] * u[1];
     s[S_XX + 4] += m * u[0] * u[2];
     s[S_XX + 5] += m * u[1] * u[2];
-    for (size_t w = 0; w < wall_fixes.size(); w++) {
-      double **c = wall_fixes[w]->array_atom;
-      if (c[i][0] == 0.0) continue;
+    for (const auto &w : wall_cols) {
+      const double *c = w.fix->array_atom[i] + w.col;
+      if (c[0] == 0.0) continue;
       for (int d = 0; d < 3; d++) {
-        if (w == 0) s[S_FWALL + d] += c[i][1 + d];
-        s[S_FWALLS + d] += c[i][1 + d];
+        if (w.reported) s[S_FWALL + d] += c[1 + d];
+        s[S_FWALLS + d] += c[1 + d];
       }
     }
     for (size_t g = 0; g < gravity_fixes.size(); g++)

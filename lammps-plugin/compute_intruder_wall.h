@@ -30,8 +30,15 @@ class ComputeIntruderWall : public Compute {
   double radius_given;    // < 0: measured from the atoms
   double radius;          // used for the gap
   double vrest, trest;    // at-rest: speed below vrest for a time trest
-  std::vector<std::string> wall_ids;    // fix wall/gran ... contacts; the first is "the wall"
-  std::vector<class Fix *> wall_fixes;
+  std::vector<std::string> wall_ids;    // fix wall/gran or wall/cell ... contacts; the first is "the wall"
+  // per-atom contact columns of the walls: flag, fx, fy, fz from column col;
+  // reported: the wall's own (fix wall/gran: the first fix; wall/cell: one plane)
+  struct WallColumns {
+    class Fix *fix;
+    int col;
+    bool reported;
+  };
+  std::vector<WallColumns> wall_cols;
   std::vector<class Fix *> gravity_fixes;
   std::vector<double *> gravity_vecs;
 

@@ -10,6 +10,7 @@
 #include "compute_intruder_wall.h"
 #include "fix_dem_guard.h"
 #include "fix_pour_uniform.h"
+#include "fix_wall_cell.h"
 
 using namespace LAMMPS_NS;
 
@@ -21,6 +22,11 @@ static Fix *pour_uniform_creator(LAMMPS *lmp, int argc, char **argv)
 static Fix *dem_guard_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixDemGuard(lmp, argc, argv);
+}
+
+static Fix *wall_cell_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixWallCell(lmp, argc, argv);
 }
 
 static Compute *intruder_wall_creator(LAMMPS *lmp, int argc, char **argv)
@@ -46,6 +52,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "dem/guard";
   plugin.info = "stops a granular run whose overlaps pass a bound, naming the remedy";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &dem_guard_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "wall/cell";
+  plugin.info = "the flat granular walls of a box-shaped cell in one pass (= fix wall/gran granular)";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &wall_cell_creator;
   (*register_plugin)(&plugin, lmp);
 
   plugin.style = "compute";
