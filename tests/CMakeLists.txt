@@ -37,6 +37,14 @@ add_test(NAME mpi2.parallel_equals_serial
 set_tests_properties(mpi2.parallel_equals_serial PROPERTIES ENVIRONMENT "${MPI_TEST_ENV}"
   PROCESSORS 2 TIMEOUT 600)
 
+# fix wall/cell against the stock walls on 2 ranks (x split: grains cross the
+# cut while in contact, so history moves with pack_exchange), and its restart
+add_test(NAME mpi2.wall_cell
+  COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
+          $<TARGET_FILE:test_wall_cell> --gtest_filter=*SameAsStock*:*RestartContinues*:*IntruderWallReads*
+          ${MPIEXEC_POSTFLAGS})
+set_tests_properties(mpi2.wall_cell PROPERTIES ENVIRONMENT "${MPI_TEST_ENV}" PROCESSORS 2 TIMEOUT 300)
+
 # The decks, through the same `lmp` wrapper a user runs: the quick preset's
 # pour, then a short release into that bed.
 set(DECK_OUT ${PROJECT_BINARY_DIR}/deck-tests)

@@ -36,7 +36,7 @@ const std::vector<Grain> GRAINS = {
     {W - 0.99e-3, G - 0.99e-3, 0.99e-3, 0.1, 0.2, -0.3, 30, 0, 0},    // corner xhi yhi zlo
     {0.995e-3, 1.2e-3, 8e-3, -0.05, 0.1, -0.4, 0, 0, 20},             // xlo, sliding down
     {W - 0.995e-3, 1.2e-3, 10e-3, 0.05, -0.2, 0.3, 0, 40, 0},         // xhi
-    {8e-3, 1.2e-3, 0.995e-3, 0.4, 0.3, 0, 0, 100, 0},                 // floor, sliding
+    {9.5e-3, 1.2e-3, 0.995e-3, 0.4, 0.3, 0, 0, 100, 0},               // floor, sliding across x = W/2
     {12e-3, 1.2e-3, 12e-3, 0.1, 0.8, 0, 0, 0, 0},                     // bounces between the plates
     {15e-3, 1.2e-3, 3e-3, 0, 0.1, -0.5, 10, 0, 0},                    // falls onto the floor
     {5e-3, 1.3e-3, H - 0.995e-3, 0.1, 0, 0.3, 0, 0, 0},               // zhi, then falls away
@@ -50,8 +50,9 @@ class WallCellTest : public LammpsTest {
   // onto the floor; no walls yet
   void scene(const std::string &model, bool clump = true)
   {
+    // on 2 ranks (mpi2.wall_cell) the cut is at x = W/2: grains cross it in contact
     cmds({"units si", "atom_style sphere", "boundary f f f", "atom_modify map array",
-          "comm_modify vel yes", "newton off",
+          "comm_modify vel yes", "newton off", "processors * 1 1",
           "region box block 0 " + num(W) + " 0 " + num(G) + " 0 " + num(H) + " units box",
           "create_box 2 box", "neighbor 0.0005 bin", "neigh_modify delay 0 every 1 check yes",
           "pair_style granular", "pair_coeff * * " + model});
@@ -152,6 +153,8 @@ std::vector<double> slots(LAMMPS_NS::LAMMPS *lmp, bool cell)
       for (int m = 0; m < 4; m++) o[4 * slot + m] = c[m];
     }
   }
+  // each atom is owned by one rank
+  MPI_Allreduce(MPI_IN_PLACE, out.data(), n * 24, MPI_DOUBLE, MPI_SUM, lmp->world);
   return out;
 }
 
@@ -344,8 +347,12 @@ class WallCellBadInput : public WallCellTest, public ::testing::WithParamInterfa
 TEST_P(WallCellBadInput, GivesAClearError)
 {
   cmds({"units si", "atom_style sphere", "boundary p f f", "region box block 0 0.01 0 0.01 0 0.01",
-        "create_box 1 box", "variable contact string \"" + CONTACT + "\""});
-  auto msg = error_of(lmp, {std::string("fix w all ") + GetParam().args});
+        "create_box 1 box"});
+  // MODEL: the decks' contact model (a "$" in a parameter would upset CTest's test names)
+  std::string args = GetParam().args;
+  const auto at = args.find("MODEL");
+  if (at != std::string::npos) args.replace(at, 5, CONTACT);
+  auto msg = error_of(lmp, {"fix w all " + args});
   EXPECT_NE(msg.find(GetParam().expect), std::string::npos)
       << "args: " << GetParam().args << "\nmessage: " << msg;
 }
@@ -355,19 +362,19 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadInput{"wall/cell granular", "Illegal fix wall/cell command: missing argument"},
         BadInput{"wall/cell hooke 1000 50 0.5 0.5 0 zplane 0 NULL", "granular model syntax only"},
-        BadInput{"wall/cell granular ${contact}", "needs at least one plane"},
-        BadInput{"wall/cell granular ${contact} contacts", "needs at least one plane"},
-        BadInput{"wall/cell granular ${contact} zplane 0.01 0.005", "zplane needs lo < hi, got 0.01 0.005"},
-        BadInput{"wall/cell granular ${contact} yplane 0.01 0.01", "yplane needs lo < hi"},
-        BadInput{"wall/cell granular ${contact} zplane NULL NULL", "defines no wall"},
-        BadInput{"wall/cell granular ${contact} zplane 0", "zplane needs two values: lo hi"},
-        BadInput{"wall/cell granular ${contact} zplane 0 NULL zplane 0 NULL", "zplane given twice"},
-        BadInput{"wall/cell granular ${contact} xplane 0 NULL", "periodic in x"},
-        BadInput{"wall/cell granular ${contact} zplane 0 NULL wiggle z 1 1",
+        BadInput{"wall/cell granular MODEL", "needs at least one plane"},
+        BadInput{"wall/cell granular MODEL contacts", "needs at least one plane"},
+        BadInput{"wall/cell granular MODEL zplane 0.01 0.005", "zplane needs lo < hi, got 0.01 0.005"},
+        BadInput{"wall/cell granular MODEL yplane 0.01 0.01", "yplane needs lo < hi"},
+        BadInput{"wall/cell granular MODEL zplane NULL NULL", "defines no wall"},
+        BadInput{"wall/cell granular MODEL zplane 0", "zplane needs two values: lo hi"},
+        BadInput{"wall/cell granular MODEL zplane 0 NULL zplane 0 NULL", "zplane given twice"},
+        BadInput{"wall/cell granular MODEL xplane 0 NULL", "periodic in x"},
+        BadInput{"wall/cell granular MODEL zplane 0 NULL wiggle z 1 1",
                  "Unknown fix wall/cell keyword wiggle: after the model allowed are xplane"},
-        BadInput{"wall/cell granular ${contact} frobnicate zplane 0 NULL",
+        BadInput{"wall/cell granular MODEL frobnicate zplane 0 NULL",
                  "Unknown fix wall/cell model keyword frobnicate: allowed are damping"},
-        BadInput{"wall/cell granular ${contact} heat area 1 zplane 0 NULL", "does not support the heat model"}),
+        BadInput{"wall/cell granular MODEL heat area 1 zplane 0 NULL", "does not support the heat model"}),
     [](const ::testing::TestParamInfo<BadInput> &info) { return "case" + num(info.index); });
 
 // compute intruder/wall with a wall/cell that cannot give the wall's force
