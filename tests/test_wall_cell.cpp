@@ -9,6 +9,7 @@
 
 #include "lammps_fixture.h"
 
+#include "comm.h"
 #include "fix.h"
 
 #include <cmath>
@@ -36,7 +37,7 @@ const std::vector<Grain> GRAINS = {
     {W - 0.99e-3, G - 0.99e-3, 0.99e-3, 0.1, 0.2, -0.3, 30, 0, 0},    // corner xhi yhi zlo
     {0.995e-3, 1.2e-3, 8e-3, -0.05, 0.1, -0.4, 0, 0, 20},             // xlo, sliding down
     {W - 0.995e-3, 1.2e-3, 10e-3, 0.05, -0.2, 0.3, 0, 40, 0},         // xhi
-    {9.5e-3, 1.2e-3, 0.995e-3, 0.4, 0.3, 0, 0, 100, 0},               // floor, sliding across x = W/2
+    {9.0e-3, 1.2e-3, 0.995e-3, 0.4, 0.3, 0, 0, 100, 0},               // floor, sliding across x = W/2
     {12e-3, 1.2e-3, 12e-3, 0.1, 0.8, 0, 0, 0, 0},                     // bounces between the plates
     {15e-3, 1.2e-3, 3e-3, 0, 0.1, -0.5, 10, 0, 0},                    // falls onto the floor
     {5e-3, 1.3e-3, H - 0.995e-3, 0.1, 0, 0.3, 0, 0, 0},               // zhi, then falls away
@@ -179,6 +180,10 @@ TEST_P(WallCellModels, SameAsStockWallGran)
   std::vector<double> prev(n * 6, 0.0);
   int entries = 0, reentries = 0, multi = 0, triple = 0, sliding = 0, body_contacts = 0;
   std::vector<int> entered(n * 6, 0);
+  // on 2 ranks: atoms that changed owner while touching a plane (history moved)
+  std::vector<int> owner_prev(n, -1);
+  int crossings = 0;
+  std::vector<int> touched_prev(n, 0);
   for (int chunk = 0; chunk <= 100; chunk++) {
     const std::string run = chunk == 0 ? "run 0 post no" : "run 20 post no";
     stock->input->one(run);
@@ -193,6 +198,9 @@ TEST_P(WallCellModels, SameAsStockWallGran)
     const auto sc = slots(lmp, true), ss = slots(stock, false);
     for (size_t k = 0; k < sc.size(); k++) ASSERT_EQ(sc[k], ss[k]) << when << " column " << k;
     // what the scene exercised, from wall/cell's columns
+    std::vector<int> owner(n, 0);
+    for (int i = 0; i < lmp->atom->nlocal; i++) owner[lmp->atom->tag[i] - 1] = lmp->comm->me;
+    MPI_Allreduce(MPI_IN_PLACE, owner.data(), n, MPI_INT, MPI_MAX, lmp->world);
     for (int i = 0; i < n; i++) {
       int touching = 0;
       for (int s = 0; s < 6; s++) {
@@ -210,18 +218,25 @@ TEST_P(WallCellModels, SameAsStockWallGran)
         if (c[0] > 0.0 && i >= static_cast<int>(GRAINS.size())) body_contacts++;
       }
       if (touching >= 2) multi++;
+      if (owner[i] != owner_prev[i] && owner_prev[i] >= 0 && touching && touched_prev[i]) crossings++;
+      owner_prev[i] = owner[i];
+      touched_prev[i] = touching;
       if (touching >= 3) triple++;
     }
   }
   delete stock;
-  printf("[ counts   ] entries %d reentries %d two+ planes %d three %d sliding %d body %d\n", entries,
-         reentries, multi, triple, sliding, body_contacts);
+  if (lmp->comm->me == 0)
+    printf("[ counts   ] entries %d reentries %d two+ planes %d three %d sliding %d body %d "
+           "rank changes in contact %d\n",
+           entries, reentries, multi, triple, sliding, body_contacts, crossings);
   EXPECT_GT(entries, 10);
   EXPECT_GT(reentries, 3);    // contacts left and made again with the same plane
   EXPECT_GE(multi, 5);    // atoms touching two or three planes at once
   EXPECT_GE(triple, 1);
   EXPECT_GT(sliding, 50);
   EXPECT_GT(body_contacts, 5);    // the rigid clump's spheres touch walls
+  // on 2 ranks, with the decks' model, grain 5 slides on the floor across the cut
+  if (lmp->comm->nprocs > 1 && GetParam() == 0) EXPECT_GT(crossings, 0);
 }
 
 std::string model_name(const ::testing::TestParamInfo<int> &info)
@@ -296,7 +311,7 @@ TEST_F(WallCellTest, RestartContinuesIdentically)
   double diff = 0.0;
   for (size_t k = 0; k < 3 * GRAINS.size(); k++)
     diff = std::max(diff, std::fabs(fresh[2][k] - straight[2][k]));
-  printf("[ counts   ] largest force change without history %g N\n", diff);
+  if (lmp->comm->me == 0) printf("[ counts   ] largest force change without history %g N\n", diff);
   EXPECT_GT(diff, 1e-9) << "lost history should change the forces";
 }
 
