@@ -340,9 +340,16 @@ TEST_F(WallCellTest, IntruderWallReadsTheWallPlane)
     cmds({std::string("compute intr clump intruder/wall wall xlo axis y walls ") +
               (cell ? "cell" : "wall_left plates floor wall_right"),
           "thermo_style custom step c_intr[1]"});
+    // wall/cell: `wall x 0` (a plane by position) picks the same plane as `wall xlo`
+    if (cell)
+      cmds({"compute byplane clump intruder/wall wall x 0 axis y walls cell",
+            "thermo_style custom step c_intr[1] c_byplane[1]"});
     double fx_max = 0.0;
     for (int chunk = 0; chunk < 40; chunk++) {
       cmd("run 10 post no");
+      if (cell)
+        for (int k = 12; k <= 17; k++)
+          EXPECT_EQ(evaluate("c_byplane[" + num(k) + "]"), evaluate("c_intr[" + num(k) + "]"));
       fx_max = std::max(fx_max, evaluate("c_intr[12]"));
       c.push_back({});
       for (int k = 12; k <= 17; k++) c.back().push_back(evaluate("c_intr[" + num(k) + "]"));
@@ -406,6 +413,11 @@ TEST_F(WallCellTest, IntruderWallRefusesACellWithoutTheWallPlane)
   msg = error_of(lmp, {"compute intr clump intruder/wall wall xlo axis y walls nocontacts",
                        "thermo_style custom step c_intr[1]", "run 0"});
   EXPECT_NE(msg.find("fix nocontacts needs the keyword contacts"), std::string::npos) << msg;
+  cmd("uncompute intr");
+  msg = error_of(lmp, {"fix full all wall/cell granular " + CONTACT + " xplane 0 " + num(W) + " contacts",
+                       "compute intr clump intruder/wall wall x 0.005 axis y walls full",
+                       "thermo_style custom step c_intr[1]", "run 0"});
+  EXPECT_NE(msg.find("fix wall/cell full has no x plane at the wall (wall x 0.005"), std::string::npos) << msg;
 }
 
 }    // namespace
