@@ -98,10 +98,12 @@ class WallCellTest : public LammpsTest {
     lmp = make(MPI_COMM_WORLD);
   }
 
+  std::string body_fix = "rigid/small custom i_body";    // or "rigid single"
+
   void motion(bool clump = true)
   {
     cmds({"fix gravity all gravity 9.81 vector 0 0 -1", "fix integrate grains nve/sphere"});
-    if (clump) cmd("fix body clump rigid/small custom i_body");
+    if (clump) cmd("fix body clump " + body_fix);
     cmds({"timestep " + num(DT), "thermo 0"});
   }
 
@@ -165,7 +167,10 @@ class WallCellModels : public WallCellTest, public ::testing::WithParamInterface
 // every check; the scene has corners, sliding, leaving and re-entering contacts
 TEST_P(WallCellModels, SameAsStockWallGran)
 {
-  const std::string model = MODELS[GetParam()];
+  // case 3: the decks' model with the clump as a fix rigid body (the decks' intruder)
+  const int imodel = GetParam() == 3 ? 0 : GetParam();
+  if (GetParam() == 3) body_fix = "rigid single";
+  const std::string model = MODELS[imodel];
   auto stock = make_second(MPI_COMM_WORLD);
   std::swap(stock, lmp);
   scene(model);
@@ -236,16 +241,16 @@ TEST_P(WallCellModels, SameAsStockWallGran)
   EXPECT_GT(sliding, 50);
   EXPECT_GT(body_contacts, 5);    // the rigid clump's spheres touch walls
   // on 2 ranks, with the decks' model, grain 5 slides on the floor across the cut
-  if (lmp->comm->nprocs > 1 && GetParam() == 0) EXPECT_GT(crossings, 0);
+  if (lmp->comm->nprocs > 1 && imodel == 0) EXPECT_GT(crossings, 0);
 }
 
 std::string model_name(const ::testing::TestParamInfo<int> &info)
 {
-  const char *names[] = {"decks", "rolling_twisting", "hooke"};
+  const char *names[] = {"decks", "rolling_twisting", "hooke", "decks_fix_rigid"};
   return names[info.param];
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, WallCellModels, ::testing::Values(0, 1, 2), model_name);
+INSTANTIATE_TEST_SUITE_P(Models, WallCellModels, ::testing::Values(0, 1, 2, 3), model_name);
 
 TEST_F(WallCellTest, RestartContinuesIdentically)
 {
