@@ -25,7 +25,9 @@ const std::vector<std::string> MODELS = {
     CONTACT,
     "hertz/material 5e6 0.8 0.3 tangential mindlin NULL 1.0 0.3 damping coeff_restitution "
     "rolling sds 2e3 1e-3 0.1 twisting marshall",
-    "hooke 2e3 0.5 tangential linear_history 1.5e3 0.5 0.4 damping mass_velocity"};
+    "hooke 2e3 0.5 tangential linear_history 1.5e3 0.5 0.4 damping mass_velocity",
+    // cohesive: contacts last past r (touch flag in history, as fix wall/gran)
+    "jkr 5e6 50 0.3 0.05 damping viscoelastic tangential mindlin NULL 1.0 0.5"};
 
 struct Grain {
   double x, y, z, vx, vy, vz, wx, wy, wz;
@@ -168,7 +170,7 @@ class WallCellModels : public WallCellTest, public ::testing::WithParamInterface
 TEST_P(WallCellModels, SameAsStockWallGran)
 {
   // case 3: the decks' model with the clump as a fix rigid body (the decks' intruder)
-  const int imodel = GetParam() == 3 ? 0 : GetParam();
+  const int imodel = GetParam() == 3 ? 0 : (GetParam() == 4 ? 3 : GetParam());
   if (GetParam() == 3) body_fix = "rigid single";
   const std::string model = MODELS[imodel];
   auto stock = make_second(MPI_COMM_WORLD);
@@ -183,7 +185,8 @@ TEST_P(WallCellModels, SameAsStockWallGran)
 
   const int n = static_cast<int>(lammps_get_natoms(lmp));
   std::vector<double> prev(n * 6, 0.0);
-  int entries = 0, reentries = 0, multi = 0, triple = 0, sliding = 0, body_contacts = 0;
+  int entries = 0, reentries = 0, multi = 0, triple = 0, sliding = 0, body_contacts = 0, beyond = 0;
+  const double plane_at[6] = {0.0, W, 0.0, G, 0.0, H};
   std::vector<int> entered(n * 6, 0);
   // on 2 ranks: atoms that changed owner while touching a plane (history moved)
   std::vector<int> owner_prev(n, -1);
@@ -206,6 +209,7 @@ TEST_P(WallCellModels, SameAsStockWallGran)
     std::vector<int> owner(n, 0);
     for (int i = 0; i < lmp->atom->nlocal; i++) owner[lmp->atom->tag[i] - 1] = lmp->comm->me;
     MPI_Allreduce(MPI_IN_PLACE, owner.data(), n, MPI_INT, MPI_MAX, lmp->world);
+    const auto xs = gather("x", 3), rs = gather("radius", 1);
     for (int i = 0; i < n; i++) {
       int touching = 0;
       for (int s = 0; s < 6; s++) {
@@ -216,6 +220,8 @@ TEST_P(WallCellModels, SameAsStockWallGran)
           if (entered[i * 6 + s]++) reentries++;
         }
         prev[i * 6 + s] = c[0];
+        // a contact at a distance of r or more: only beyond-contact models
+        if (c[0] > 0.0 && std::fabs(xs[3 * i + s / 2] - plane_at[s]) >= rs[i]) beyond++;
         // a force with a component along the plane: friction, so history
         const int dim = s / 2;
         if (c[0] > 0.0 && std::hypot(c[1 + (dim + 1) % 3], c[1 + (dim + 2) % 3]) > 1e-3 * std::fabs(c[1 + dim]))
@@ -232,8 +238,8 @@ TEST_P(WallCellModels, SameAsStockWallGran)
   delete stock;
   if (lmp->comm->me == 0)
     printf("[ counts   ] entries %d reentries %d two+ planes %d three %d sliding %d body %d "
-           "rank changes in contact %d\n",
-           entries, reentries, multi, triple, sliding, body_contacts, crossings);
+           "rank changes in contact %d past r %d\n",
+           entries, reentries, multi, triple, sliding, body_contacts, crossings, beyond);
   EXPECT_GT(entries, 10);
   EXPECT_GT(reentries, 3);    // contacts left and made again with the same plane
   EXPECT_GE(multi, 5);    // atoms touching two or three planes at once
@@ -242,15 +248,17 @@ TEST_P(WallCellModels, SameAsStockWallGran)
   EXPECT_GT(body_contacts, 5);    // the rigid clump's spheres touch walls
   // on 2 ranks, with the decks' model, grain 5 slides on the floor across the cut
   if (lmp->comm->nprocs > 1 && imodel == 0) EXPECT_GT(crossings, 0);
+  if (imodel == 3) EXPECT_GT(beyond, 0);    // JKR: contacts followed past r
+  else EXPECT_EQ(beyond, 0);
 }
 
 std::string model_name(const ::testing::TestParamInfo<int> &info)
 {
-  const char *names[] = {"decks", "rolling_twisting", "hooke", "decks_fix_rigid"};
+  const char *names[] = {"decks", "rolling_twisting", "hooke", "decks_fix_rigid", "jkr"};
   return names[info.param];
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, WallCellModels, ::testing::Values(0, 1, 2, 3), model_name);
+INSTANTIATE_TEST_SUITE_P(Models, WallCellModels, ::testing::Values(0, 1, 2, 3, 4), model_name);
 
 TEST_F(WallCellTest, RestartContinuesIdentically)
 {
@@ -403,6 +411,14 @@ INSTANTIATE_TEST_SUITE_P(
                  "Unknown fix wall/cell model keyword frobnicate: allowed are damping"},
         BadInput{"wall/cell granular MODEL heat area 1 zplane 0 NULL", "does not support the heat model"}),
     [](const ::testing::TestParamInfo<BadInput> &info) { return "case" + num(info.index); });
+
+TEST_F(WallCellTest, RespaIsRefused)
+{
+  scene(CONTACT, false);
+  walls(true, CONTACT);
+  auto msg = error_of(lmp, {"fix integrate grains nve/sphere", "run_style respa 2 2", "run 0"});
+  EXPECT_NE(msg.find("Fix wall/cell supports run_style verlet only"), std::string::npos) << msg;
+}
 
 // compute intruder/wall with a wall/cell that cannot give the wall's force
 TEST_F(WallCellTest, IntruderWallRefusesACellWithoutTheWallPlane)
