@@ -409,7 +409,12 @@ INSTANTIATE_TEST_SUITE_P(
                  "Unknown fix wall/cell keyword wiggle: after the model allowed are xplane"},
         BadInput{"wall/cell granular MODEL frobnicate zplane 0 NULL",
                  "Unknown fix wall/cell model keyword frobnicate: allowed are damping"},
-        BadInput{"wall/cell granular MODEL heat area 1 zplane 0 NULL", "does not support the heat model"}),
+        BadInput{"wall/cell granular MODEL heat area 1 zplane 0 NULL", "does not support the heat model"},
+        BadInput{"wall/cell granular MODEL zcylinder 0.01", "Unknown fix wall/cell model keyword zcylinder"},
+        BadInput{"wall/cell granular MODEL region r", "Unknown fix wall/cell model keyword region"},
+        BadInput{"wall/cell granular MODEL zplane 0 NULL shear x 1", "Unknown fix wall/cell keyword shear"},
+        BadInput{"wall/cell granular MODEL zplane 0 NULL temperature 300",
+                 "Unknown fix wall/cell keyword temperature"}),
     [](const ::testing::TestParamInfo<BadInput> &info) { return "case" + num(info.index); });
 
 TEST_F(WallCellTest, RespaIsRefused)
