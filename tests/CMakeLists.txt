@@ -23,6 +23,7 @@ heleshaw_gtest(test_intruder_wall)
 heleshaw_gtest(test_intruder_body)
 heleshaw_gtest(test_dem_guard)
 heleshaw_gtest(test_impacts)
+heleshaw_gtest(test_wall_cell)
 
 # 2 ranks against 1: one executable under mpirun, a second LAMMPS on MPI_COMM_SELF
 add_executable(test_parallel test_parallel.cpp mpi_main.cpp)
@@ -35,6 +36,14 @@ add_test(NAME mpi2.parallel_equals_serial
           $<TARGET_FILE:test_parallel> ${MPIEXEC_POSTFLAGS})
 set_tests_properties(mpi2.parallel_equals_serial PROPERTIES ENVIRONMENT "${MPI_TEST_ENV}"
   PROCESSORS 2 TIMEOUT 600)
+
+# fix wall/cell against the stock walls on 2 ranks (x split: grains cross the
+# cut while in contact, so history moves with pack_exchange), and its restart
+add_test(NAME mpi2.wall_cell
+  COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
+          $<TARGET_FILE:test_wall_cell> --gtest_filter=*SameAsStock*:*RestartContinues*:*IntruderWallReads*
+          ${MPIEXEC_POSTFLAGS})
+set_tests_properties(mpi2.wall_cell PROPERTIES ENVIRONMENT "${MPI_TEST_ENV}" PROCESSORS 2 TIMEOUT 300)
 
 # The decks, through the same `lmp` wrapper a user runs: the quick preset's
 # pour, then a short release into that bed.
