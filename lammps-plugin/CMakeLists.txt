@@ -5,9 +5,14 @@ add_library(heleshawplugin MODULE
   fix_pour_uniform.cpp
   fix_dem_guard.cpp
   compute_intruder_wall.cpp
+  pair_granular_hertz_mindlin.cpp
   sphere_bins.cpp)
-target_include_directories(heleshawplugin PRIVATE ${LAMMPS_HEADER_DIR})
+# GRANULAR/: pair granular/hertz/mindlin derives from the package's PairGranular
+target_include_directories(heleshawplugin PRIVATE ${LAMMPS_HEADER_DIR} ${LAMMPS_HEADER_DIR}/GRANULAR)
 target_link_libraries(heleshawplugin PRIVATE LAMMPS::lammps)
 target_compile_options(heleshawplugin PRIVATE -Wall -Wextra)
 set_target_properties(heleshawplugin PROPERTIES PREFIX "" SUFFIX ".so"
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins LINK_FLAGS "-rdynamic")
+# bitwise agreement with pair granular: no fused multiply-add contraction
+# (LAMMPS is built for plain x86-64, which has none)
+set_source_files_properties(pair_granular_hertz_mindlin.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -10,6 +10,7 @@
 #include "compute_intruder_wall.h"
 #include "fix_dem_guard.h"
 #include "fix_pour_uniform.h"
+#include "pair_granular_hertz_mindlin.h"
 
 using namespace LAMMPS_NS;
 
@@ -21,6 +22,11 @@ static Fix *pour_uniform_creator(LAMMPS *lmp, int argc, char **argv)
 static Fix *dem_guard_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixDemGuard(lmp, argc, argv);
+}
+
+static Pair *granular_hertz_mindlin_creator(LAMMPS *lmp)
+{
+  return new PairGranularHertzMindlin(lmp);
 }
 
 static Compute *intruder_wall_creator(LAMMPS *lmp, int argc, char **argv)
@@ -52,5 +58,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "intruder/wall";
   plugin.info = "rigid intruder next to a wall: displacements, rotation, gap, forces";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &intruder_wall_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "pair";
+  plugin.name = "granular/hertz/mindlin";
+  plugin.info = "pair granular for hertz/material + coeff_restitution + mindlin only, bitwise equal, faster";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &granular_hertz_mindlin_creator;
   (*register_plugin)(&plugin, lmp);
 }
