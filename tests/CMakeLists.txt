@@ -23,6 +23,7 @@ heleshaw_gtest(test_intruder_wall)
 heleshaw_gtest(test_intruder_body)
 heleshaw_gtest(test_dem_guard)
 heleshaw_gtest(test_impacts)
+heleshaw_gtest(test_pair_hertz_mindlin)
 
 # 2 ranks against 1: one executable under mpirun, a second LAMMPS on MPI_COMM_SELF
 add_executable(test_parallel test_parallel.cpp mpi_main.cpp)
