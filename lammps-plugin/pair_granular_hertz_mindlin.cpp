@@ -53,13 +53,14 @@ static constexpr double EPSILON = 1e-10;
 /* ---------------------------------------------------------------------- */
 
 PairGranularHertzMindlin::PairGranularHertzMindlin(LAMMPS *lmp) :
-    PairGranular(lmp), contact(nullptr), ncontact(0)
+    PairGranular(lmp), contact(nullptr), ncontact(0), touched(nullptr), maxtouched(0)
 {
 }
 
 PairGranularHertzMindlin::~PairGranularHertzMindlin()
 {
   delete[] contact;
+  memory->destroy(touched);
 }
 
 /* ----------------------------------------------------------------------
@@ -243,30 +244,52 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
 
+    // Pass 1: which neighbours touch (about half in a dense bed). The
+    // branch on it would be mispredicted often and would cut the overlap of
+    // one contact's long sqrt/divide chain with the next one's, so the
+    // touching ones are listed without a branch and done in pass 2, in the
+    // same order, so every force and torque sum is added up as in the stock loop.
+    if (jnum > maxtouched) {
+      maxtouched = jnum;
+      memory->destroy(touched);
+      memory->create(touched, maxtouched, "pair:touched");
+    }
+    int ntouched = 0;
     for (int jj = 0; jj < jnum; jj++) {
+      int j = jlist[jj];
+      if (special_lj[sbmask(j)] == 0) continue;
+      j &= NEIGHMASK;
+
+      // check_contact(): dx = xi - xj, rsq, radsum; touch() is rsq < radsum^2
+      const double dx0 = xi0 - x[j][0], dx1 = xi1 - x[j][1], dx2 = xi2 - x[j][2];
+      const double rsq = dx0 * dx0 + dx1 * dx1 + dx2 * dx2;
+      const double radsum = radi + radius[j];
+      const int now = rsq < radsum * radsum;
+
+      // stock zeroes every non-touching pair's history each step; a pair
+      // with touch 0 has zero history already (fix neigh/history sets it
+      // so on rebuilds, this loop when a contact ends)
+      if (touch[jj] && !now) {
+        double *history = &allhistory[3 * jj];
+        history[0] = history[1] = history[2] = 0.0;
+      }
+      touch[jj] = now;
+      touched[ntouched] = jj;
+      ntouched += now;
+    }
+
+    // Pass 2: the touching pairs
+    for (int k = 0; k < ntouched; k++) {
+      const int jj = touched[k];
       int j = jlist[jj];
       const double factor_lj = special_lj[sbmask(j)];
       j &= NEIGHMASK;
-      if (factor_lj == 0) continue;
 
-      // check_contact(): dx = xi - xj, rsq, radsum; touch() is rsq < radsum^2
       const double dx0 = xi0 - x[j][0], dx1 = xi1 - x[j][1], dx2 = xi2 - x[j][2];
       const double rsq = dx0 * dx0 + dx1 * dx1 + dx2 * dx2;
       const double radj = radius[j];
       const double radsum = radi + radj;
       double *history = &allhistory[3 * jj];
-
-      if (!(rsq < radsum * radsum)) {
-        // stock zeroes every non-touching pair's history each step; a pair
-        // with touch 0 has zero history already (fix neigh/history sets it
-        // so on rebuilds, this loop when contact ends)
-        if (touch[jj]) {
-          touch[jj] = 0;
-          history[0] = history[1] = history[2] = 0.0;
-        }
-        continue;
-      }
-      touch[jj] = 1;
       const double Reff = radi * radj / radsum;
 
       // effective mass: rigid bodies count whole, a frozen partner is a wall

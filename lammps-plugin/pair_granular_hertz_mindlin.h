@@ -33,6 +33,8 @@ class PairGranularHertzMindlin : public PairGranular {
   };
   Contact *contact;    // (ntypes+1)^2, row major by itype
   int ncontact;        // its allocated ntypes+1
+  int *touched;        // one atom's touching neighbours (indices in its list)
+  int maxtouched;
 
   std::string unsupported(Granular_NS::GranularModel *) const;
   Contact constants_of(Granular_NS::GranularModel *) const;
