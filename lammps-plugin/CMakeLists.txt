@@ -14,5 +14,8 @@ target_compile_options(heleshawplugin PRIVATE -Wall -Wextra)
 set_target_properties(heleshawplugin PROPERTIES PREFIX "" SUFFIX ".so"
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins LINK_FLAGS "-rdynamic")
 # bitwise agreement with pair granular: no fused multiply-add contraction
-# (LAMMPS is built for plain x86-64, which has none)
-set_source_files_properties(pair_granular_hertz_mindlin.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# (LAMMPS is built for plain x86-64, which has none). The contact loop
+# vectorises with -fno-math-errno (sqrt inline) and -fno-trapping-math
+# (both sides of a select computed): neither changes a result.
+set_source_files_properties(pair_granular_hertz_mindlin.cpp PROPERTIES
+  COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")

@@ -61,6 +61,7 @@ PairGranularHertzMindlin::~PairGranularHertzMindlin()
 {
   delete[] contact;
   memory->destroy(touched);
+  memory->destroy(lanes.block);
 }
 
 /* ----------------------------------------------------------------------
@@ -244,17 +245,10 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
 
-    // Pass 1: which neighbours touch (about half in a dense bed). The
-    // branch on it would be mispredicted often and would cut the overlap of
-    // one contact's long sqrt/divide chain with the next one's, so the
-    // touching ones are listed without a branch and done in pass 2, in the
-    // same order, so every force and torque sum is added up as in the stock loop.
-    if (jnum > maxtouched) {
-      maxtouched = jnum;
-      memory->destroy(touched);
-      memory->create(touched, maxtouched, "pair:touched");
-    }
-    int ntouched = 0;
+    // Pass 1: which neighbours touch (about half in a dense bed), listed
+    // without a branch: one on it would be mispredicted often.
+    if (jnum > maxtouched) grow_lanes(jnum);
+    int n = 0;
     for (int jj = 0; jj < jnum; jj++) {
       int j = jlist[jj];
       if (special_lj[sbmask(j)] == 0) continue;
@@ -274,135 +268,64 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
         history[0] = history[1] = history[2] = 0.0;
       }
       touch[jj] = now;
-      touched[ntouched] = jj;
-      ntouched += now;
+      touched[n] = jj;
+      n += now;
     }
 
-    // Pass 2: the touching pairs
-    for (int k = 0; k < ntouched; k++) {
+    // Pass 2: gather the touching pairs' inputs into lanes
+    double mi = rmass[i];
+    if (rigid && rigid[i] > 0.0) mi = rigid[i];
+    const double frozen_i = (mask[i] & freeze) ? 1.0 : 0.0;
+    Lanes &L = lanes;
+    for (int k = 0; k < n; k++) {
+      const int jj = touched[k];
+      const int j = jlist[jj] & NEIGHMASK;
+      L.dx0[k] = xi0 - x[j][0];
+      L.dx1[k] = xi1 - x[j][1];
+      L.dx2[k] = xi2 - x[j][2];
+      L.radj[k] = radius[j];
+      double mj = rmass[j];
+      if (rigid && rigid[j] > 0.0) mj = rigid[j];
+      L.mi[k] = mi;
+      L.mj[k] = mj;
+      L.fi[k] = frozen_i;
+      L.fj[k] = (mask[j] & freeze) ? 1.0 : 0.0;
+      const Contact &c = crow[type[j]];
+      L.kn[k] = c.kn;
+      L.damp[k] = c.damp;
+      L.kt[k] = c.kt;
+      L.mu[k] = c.mu;
+      L.vr0[k] = v[i][0] - v[j][0];
+      L.vr1[k] = v[i][1] - v[j][1];
+      L.vr2[k] = v[i][2] - v[j][2];
+      L.wj0[k] = omega[j][0];
+      L.wj1[k] = omega[j][1];
+      L.wj2[k] = omega[j][2];
+      const double *history = &allhistory[3 * jj];
+      L.h0[k] = history[0];
+      L.h1[k] = history[1];
+      L.h2[k] = history[2];
+    }
+
+    // Pass 3: the contact model, lane by lane (vectorised)
+    contact_forces(n, L, radi, omega[i], dt, history_update);
+
+    // Pass 4: sums in neighbour order, as the stock loop adds them
+    for (int k = 0; k < n; k++) {
       const int jj = touched[k];
       int j = jlist[jj];
       const double factor_lj = special_lj[sbmask(j)];
       j &= NEIGHMASK;
-
-      const double dx0 = xi0 - x[j][0], dx1 = xi1 - x[j][1], dx2 = xi2 - x[j][2];
-      const double rsq = dx0 * dx0 + dx1 * dx1 + dx2 * dx2;
-      const double radj = radius[j];
-      const double radsum = radi + radj;
       double *history = &allhistory[3 * jj];
-      const double Reff = radi * radj / radsum;
+      history[0] = L.h0[k];
+      history[1] = L.h1[k];
+      history[2] = L.h2[k];
 
-      // effective mass: rigid bodies count whole, a frozen partner is a wall
-      double mi = rmass[i], mj = rmass[j];
-      if (rigid) {
-        if (rigid[i] > 0.0) mi = rigid[i];
-        if (rigid[j] > 0.0) mj = rigid[j];
-      }
-      double meff = mi * mj / (mi + mj);
-      if (mask[i] & freeze) meff = mj;
-      if (mask[j] & freeze) meff = mi;
-
-      const Contact &c = crow[type[j]];
-
-      // calculate_forces(): geometry
-      const double r = sqrt(rsq);
-      const double rinv = 1.0 / r;
-      const double delta = radsum - r;
-      const double dR = delta * Reff;
-      const double nx0 = rinv * dx0, nx1 = rinv * dx1, nx2 = rinv * dx2;
-
-      // relative velocity, its normal and tangential parts
-      const double *vi = v[i], *vj = v[j];
-      const double vr0 = vi[0] - vj[0], vr1 = vi[1] - vj[1], vr2 = vi[2] - vj[2];
-      const double vnnr = vr0 * nx0 + vr1 * nx1 + vr2 * nx2;
-      const double vt0 = vr0 - vnnr * nx0, vt1 = vr1 - vnnr * nx1, vt2 = vr2 - vnnr * nx2;
-
-      // surface velocity from rotation: vtr = vt - (radi wi + radj wj) x n
-      const double *wi = omega[i], *wj = omega[j];
-      const double wr0 = radi * wi[0] + radj * wj[0];
-      const double wr1 = radi * wi[1] + radj * wj[1];
-      const double wr2 = radi * wi[2] + radj * wj[2];
-      const double vtr0 = vt0 - (wr1 * nx2 - wr2 * nx1);
-      const double vtr1 = vt1 - (wr2 * nx0 - wr0 * nx2);
-      const double vtr2 = vt2 - (wr0 * nx1 - wr1 * nx0);
-
-      // hertz/material: contact radius, elastic normal force
-      const double a = sqrt(dR);
-      const double Fnormal = c.kn * a * delta;
-
-      // coeff_restitution (Tsuji form): damp sqrt(meff Fn / delta) vn
-      double sqrt1;
-      if (delta > 0.0) {
-        const double s = meff * Fnormal / delta;
-        sqrt1 = (0.0 > s) ? 0.0 : s;    // MAX(0.0, s)
-      } else
-        sqrt1 = 0.0;
-      const double damp_prefactor = c.damp * sqrt(sqrt1);
-      const double Fdamp = -damp_prefactor * vnnr;
-      const double Fntot = Fnormal + Fdamp;
-
-      // mindlin, xt = 1 (damp = 1.0 * prefactor is the prefactor)
-      const double damp = damp_prefactor;
-      const double Fscrit = fabs(Fntot) * c.mu;
-      const double k_scaled = c.kt * a;
-      double h0 = history[0], h1 = history[1], h2 = history[2];
-
-      if (history_update) {
-        // rotate the displacement into the tangent plane, keep its length
-        const double rsht = h0 * nx0 + h1 * nx1 + h2 * nx2;
-        if ((fabs(rsht) * k_scaled) > (EPSILON * Fscrit)) {
-          const double shrmag = sqrt(h0 * h0 + h1 * h1 + h2 * h2);
-          h0 = h0 - rsht * nx0;
-          h1 = h1 - rsht * nx1;
-          h2 = h2 - rsht * nx2;
-          const double prjmag = sqrt(h0 * h0 + h1 * h1 + h2 * h2);
-          const double scale = (prjmag > 0) ? shrmag / prjmag : 0;
-          h0 = scale * h0;
-          h1 = scale * h1;
-          h2 = scale * h2;
-        }
-        h0 = h0 + dt * vtr0;
-        h1 = h1 + dt * vtr1;
-        h2 = h2 + dt * vtr2;
-      }
-
-      // fs = -damp vtr - k_scaled xi
-      double fs0 = -damp * vtr0 - k_scaled * h0;
-      double fs1 = -damp * vtr1 - k_scaled * h1;
-      double fs2 = -damp * vtr2 - k_scaled * h2;
-
-      // Coulomb: cap fs at mu |Fn|, set the displacement to match
-      const double magfs = sqrt(fs0 * fs0 + fs1 * fs1 + fs2 * fs2);
-      if (magfs > Fscrit) {
-        const double shrmag = sqrt(h0 * h0 + h1 * h1 + h2 * h2);
-        if (shrmag != 0.0) {
-          const double magfs_inv = 1.0 / magfs;
-          const double ratio = Fscrit * magfs_inv;
-          const double kinv = -1.0 / k_scaled;
-          h0 = (ratio * fs0 + damp * vtr0) * kinv;
-          h1 = (ratio * fs1 + damp * vtr1) * kinv;
-          h2 = (ratio * fs2 + damp * vtr2) * kinv;
-          fs0 = ratio * fs0;
-          fs1 = ratio * fs1;
-          fs2 = ratio * fs2;
-        } else
-          fs0 = fs1 = fs2 = 0.0;
-      }
-      history[0] = h0;
-      history[1] = h1;
-      history[2] = h2;
-
-      // forces = Fntot n + fs; torques = -(n x fs) (r - delta/2) on each
-      double fx = Fntot * nx0 + fs0;
-      double fy = Fntot * nx1 + fs1;
-      double fz = Fntot * nx2 + fs2;
-      const double t0 = -(nx1 * fs2 - nx2 * fs1);
-      const double t1 = -(nx2 * fs0 - nx0 * fs2);
-      const double t2 = -(nx0 * fs1 - nx1 * fs0);
-      const double di = radi - 0.5 * delta, dj = radj - 0.5 * delta;
+      double fx = L.f0[k], fy = L.f1[k], fz = L.f2[k];
+      const double t0 = L.t0[k], t1 = L.t1[k], t2 = L.t2[k];
+      const double di = L.di[k], dj = L.dj[k];
       double ti0 = t0 * di, ti1 = t1 * di, ti2 = t2 * di;
       double tj0 = t0 * dj, tj1 = t1 * dj, tj2 = t2 * dj;
-
       if (factor_lj != 1.0) {    // multiplying by 1.0 is exact: skip it
         fx *= factor_lj;
         fy *= factor_lj;
@@ -430,7 +353,161 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
         torque[j][2] += tj2;
       }
 
-      if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fx, fy, fz, dx0, dx1, dx2);
+      if (evflag)
+        ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fx, fy, fz, L.dx0[k], L.dx1[k], L.dx2[k]);
     }
   }
+}
+
+/* ----------------------------------------------------------------------
+   GranularModel::calculate_forces() with hertz/material, coeff_restitution
+   and mindlin (xt = 1) for n contacts of atom i (radius radi, angular
+   velocity wi), one lane each. Comments name the stock statements each
+   block reproduces; keep their operation order. Branches of the stock code
+   (damping's guard, the frame update, the Coulomb cap) are selects here, so
+   the loop vectorises: IEEE sqrt and divide are correctly rounded in vector
+   registers as in scalar ones, so every lane is the scalar result to the
+   bit. Compiled also for AVX2, picked at run time (no FMA: not in AVX2's
+   target, and -ffp-contract=off).
+------------------------------------------------------------------------- */
+
+
+__attribute__((target_clones("avx2", "default")))
+void PairGranularHertzMindlin::contact_forces(int n, Lanes &L, double radi, const double *wi, double dt,
+                                              bool history_update)
+{
+  const double update = history_update ? 1.0 : 0.0;    // a bool select would not vectorise
+  const double wi0 = wi[0], wi1 = wi[1], wi2 = wi[2];
+  const double *__restrict dx0 = L.dx0, *__restrict dx1 = L.dx1, *__restrict dx2 = L.dx2;
+  const double *__restrict radj_ = L.radj, *__restrict mi_ = L.mi, *__restrict mj_ = L.mj;
+  const double *__restrict fi_ = L.fi, *__restrict fj_ = L.fj;
+  const double *__restrict kn = L.kn, *__restrict dampc = L.damp, *__restrict kt = L.kt;
+  const double *__restrict mu = L.mu;
+  const double *__restrict vr0 = L.vr0, *__restrict vr1 = L.vr1, *__restrict vr2 = L.vr2;
+  const double *__restrict wj0 = L.wj0, *__restrict wj1 = L.wj1, *__restrict wj2 = L.wj2;
+  double *__restrict h0_ = L.h0, *__restrict h1_ = L.h1, *__restrict h2_ = L.h2;
+  double *__restrict f0 = L.f0, *__restrict f1 = L.f1, *__restrict f2 = L.f2;
+  double *__restrict t0 = L.t0, *__restrict t1 = L.t1, *__restrict t2 = L.t2;
+  double *__restrict di_ = L.di, *__restrict dj_ = L.dj;
+
+#pragma GCC ivdep
+  for (int k = 0; k < n; k++) {
+    // check_contact(): radsum, Reff
+    const double radj = radj_[k];
+    const double rsq = dx0[k] * dx0[k] + dx1[k] * dx1[k] + dx2[k] * dx2[k];
+    const double radsum = radi + radj;
+    const double Reff = radi * radj / radsum;
+
+    // effective mass: rigid bodies count whole (gathered), a frozen partner is a wall
+    const double mi = mi_[k], mj = mj_[k];
+    double meff = mi * mj / (mi + mj);
+    meff = (fi_[k] != 0.0) ? mj : meff;
+    meff = (fj_[k] != 0.0) ? mi : meff;
+
+    // calculate_forces(): geometry
+    const double r = sqrt(rsq);
+    const double rinv = 1.0 / r;
+    const double delta = radsum - r;
+    const double dR = delta * Reff;
+    const double nx0 = rinv * dx0[k], nx1 = rinv * dx1[k], nx2 = rinv * dx2[k];
+
+    // relative velocity, its normal and tangential parts
+    const double vnnr = vr0[k] * nx0 + vr1[k] * nx1 + vr2[k] * nx2;
+    const double vt0 = vr0[k] - vnnr * nx0, vt1 = vr1[k] - vnnr * nx1, vt2 = vr2[k] - vnnr * nx2;
+
+    // surface velocity from rotation: vtr = vt - (radi wi + radj wj) x n
+    const double wr0 = radi * wi0 + radj * wj0[k];
+    const double wr1 = radi * wi1 + radj * wj1[k];
+    const double wr2 = radi * wi2 + radj * wj2[k];
+    const double vtr0 = vt0 - (wr1 * nx2 - wr2 * nx1);
+    const double vtr1 = vt1 - (wr2 * nx0 - wr0 * nx2);
+    const double vtr2 = vt2 - (wr0 * nx1 - wr1 * nx0);
+
+    // hertz/material: contact radius, elastic normal force
+    const double a = sqrt(dR);
+    const double Fnormal = kn[k] * a * delta;
+
+    // coeff_restitution (Tsuji form): damp sqrt(meff Fn / delta) vn;
+    // sqrt1 = delta > 0 ? MAX(0.0, s) : 0.0
+    const double s = meff * Fnormal / delta;
+    const double sqrt1 = (delta > 0.0) & !(0.0 > s) ? s : 0.0;
+    const double damp = dampc[k] * sqrt(sqrt1);    // mindlin's damp: xt = 1
+    const double Fdamp = -damp * vnnr;
+    const double Fntot = Fnormal + Fdamp;
+
+    // mindlin
+    const double Fscrit = fabs(Fntot) * mu[k];
+    const double k_scaled = kt[k] * a;
+    double h0 = h0_[k], h1 = h1_[k], h2 = h2_[k];
+
+    // (history_update: not in setup) rotate the displacement into the
+    // tangent plane keeping its length, then add this step's slip
+    const double rsht = h0 * nx0 + h1 * nx1 + h2 * nx2;
+    const bool frame = (fabs(rsht) * k_scaled) > (EPSILON * Fscrit);
+    const double shrmag = sqrt(h0 * h0 + h1 * h1 + h2 * h2);
+    const double p0 = h0 - rsht * nx0, p1 = h1 - rsht * nx1, p2 = h2 - rsht * nx2;
+    const double prjmag = sqrt(p0 * p0 + p1 * p1 + p2 * p2);
+    // every candidate value computed, then chosen: no branch (the
+    // unused ones may be inf or NaN, harmlessly)
+    const double ratio_p = shrmag / prjmag;
+    const double scale = (prjmag > 0) ? ratio_p : 0;
+    const double sp0 = scale * p0, sp1 = scale * p1, sp2 = scale * p2;
+    const double q0 = frame ? sp0 : h0, q1 = frame ? sp1 : h1, q2 = frame ? sp2 : h2;
+    const double u0 = q0 + dt * vtr0, u1 = q1 + dt * vtr1, u2 = q2 + dt * vtr2;
+    h0 = (update != 0.0) ? u0 : h0;
+    h1 = (update != 0.0) ? u1 : h1;
+    h2 = (update != 0.0) ? u2 : h2;
+
+    // fs = -damp vtr - k_scaled xi
+    const double fs0 = -damp * vtr0 - k_scaled * h0;
+    const double fs1 = -damp * vtr1 - k_scaled * h1;
+    const double fs2 = -damp * vtr2 - k_scaled * h2;
+
+    // Coulomb: cap fs at mu |Fn|, set the displacement to match (a zero
+    // displacement: no tangential force at all)
+    const double magfs = sqrt(fs0 * fs0 + fs1 * fs1 + fs2 * fs2);
+    const bool cap = magfs > Fscrit;
+    const bool moved = sqrt(h0 * h0 + h1 * h1 + h2 * h2) != 0.0;
+    const double magfs_inv = 1.0 / magfs;
+    const double ratio = Fscrit * magfs_inv;
+    const double kinv = -1.0 / k_scaled;
+    const double c0 = ratio * fs0, c1 = ratio * fs1, c2 = ratio * fs2;
+    const bool slide = cap & moved;
+    const double e0 = (c0 + damp * vtr0) * kinv, e1 = (c1 + damp * vtr1) * kinv;
+    const double e2 = (c2 + damp * vtr2) * kinv;
+    h0_[k] = slide ? e0 : h0;
+    h1_[k] = slide ? e1 : h1;
+    h2_[k] = slide ? e2 : h2;
+    const double g0 = slide ? c0 : (cap ? 0.0 : fs0);
+    const double g1 = slide ? c1 : (cap ? 0.0 : fs1);
+    const double g2 = slide ? c2 : (cap ? 0.0 : fs2);
+
+    // forces = Fntot n + fs; torques = -(n x fs) (r - delta/2) on each
+    f0[k] = Fntot * nx0 + g0;
+    f1[k] = Fntot * nx1 + g1;
+    f2[k] = Fntot * nx2 + g2;
+    t0[k] = -(nx1 * g2 - nx2 * g1);
+    t1[k] = -(nx2 * g0 - nx0 * g2);
+    t2[k] = -(nx0 * g1 - nx1 * g0);
+    di_[k] = radi - 0.5 * delta;
+    dj_[k] = radj - 0.5 * delta;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranularHertzMindlin::grow_lanes(int n)
+{
+  maxtouched = n;
+  memory->destroy(touched);
+  memory->create(touched, n, "pair:touched");
+  memory->destroy(lanes.block);
+  memory->create(lanes.block, Lanes::NARRAY * n, "pair:lanes");
+  double **arrays[Lanes::NARRAY] = {&lanes.dx0, &lanes.dx1, &lanes.dx2, &lanes.radj, &lanes.mi,
+                                    &lanes.mj, &lanes.fi, &lanes.fj, &lanes.kn, &lanes.damp,
+                                    &lanes.kt, &lanes.mu, &lanes.vr0, &lanes.vr1, &lanes.vr2,
+                                    &lanes.wj0, &lanes.wj1, &lanes.wj2, &lanes.h0, &lanes.h1,
+                                    &lanes.h2, &lanes.f0, &lanes.f1, &lanes.f2, &lanes.t0,
+                                    &lanes.t1, &lanes.t2, &lanes.di, &lanes.dj};
+  for (int a = 0; a < Lanes::NARRAY; a++) *arrays[a] = lanes.block + a * n;
 }

@@ -34,7 +34,23 @@ class PairGranularHertzMindlin : public PairGranular {
   Contact *contact;    // (ntypes+1)^2, row major by itype
   int ncontact;        // its allocated ntypes+1
   int *touched;        // one atom's touching neighbours (indices in its list)
-  int maxtouched;
+  int maxtouched;      // allocated size of touched and of each lane array
+
+  // one atom's touching contacts, an array per quantity (vectorisable)
+  struct Lanes {
+    static constexpr int NARRAY = 29;
+    double *block = nullptr;    // all NARRAY arrays, maxtouched each
+    // in: offset, partner radius, masses, frozen flags, constants, relative
+    // velocity, partner's angular velocity; in and out: Mindlin history
+    double *dx0, *dx1, *dx2, *radj, *mi, *mj, *fi, *fj, *kn, *damp, *kt, *mu;
+    double *vr0, *vr1, *vr2, *wj0, *wj1, *wj2, *h0, *h1, *h2;
+    // out: force on i, -(n x fs), lever arms r - delta/2 of i and j
+    double *f0, *f1, *f2, *t0, *t1, *t2, *di, *dj;
+  };
+  Lanes lanes;
+
+  void grow_lanes(int);
+  static void contact_forces(int, Lanes &, double, const double *, double, bool);
 
   std::string unsupported(Granular_NS::GranularModel *) const;
   Contact constants_of(Granular_NS::GranularModel *) const;
