@@ -20,6 +20,13 @@
    for non-touching neighbours (Reff, zeroing history already zero) and
    for features this model lacks (rolling, twisting, heat, svector).
 
+   The loop over an atom's neighbours runs in four passes: the touching
+   ones are listed without a branch (one on it is mispredicted often),
+   their inputs gathered into lanes (an array per quantity), the contact
+   model computed lane by lane, vectorised and branch-free, and the forces,
+   torques and history scattered in neighbour order, so every sum is added
+   up as in the stock loop.
+
    Any other model is refused at pair_coeff (and again at init, for models
    that come from mixing or a restart file) with the reason.
 ------------------------------------------------------------------------- */
@@ -43,6 +50,8 @@
 #include "update.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 
 using namespace LAMMPS_NS;
 using namespace Granular_NS;
@@ -50,10 +59,14 @@ using namespace Granular_NS;
 // the frame-update threshold of gran_sub_mod_tangential.cpp
 static constexpr double EPSILON = 1e-10;
 
+// the contact model over lanes, two builds (defined after compute())
+static void kernel_avx2(int, PairGranularHertzMindlin::Lanes &, double, const double *, double, bool);
+static void kernel_sse2(int, PairGranularHertzMindlin::Lanes &, double, const double *, double, bool);
+
 /* ---------------------------------------------------------------------- */
 
 PairGranularHertzMindlin::PairGranularHertzMindlin(LAMMPS *lmp) :
-    PairGranular(lmp), contact(nullptr), ncontact(0), touched(nullptr), maxtouched(0)
+    PairGranular(lmp), contact(nullptr), ncontact(0), touched(nullptr), maxtouched(0), kernel(nullptr)
 {
 }
 
@@ -150,6 +163,12 @@ void PairGranularHertzMindlin::init_style()
 {
   PairGranular::init_style();
 
+  // AVX2 where the CPU has it; HELESHAW_PAIR_KERNEL=sse2 forces the plain
+  // kernel (the tests run both: they must agree with pair granular alike)
+  const char *want = getenv("HELESHAW_PAIR_KERNEL");
+  const bool sse2 = want && strcmp(want, "sse2") == 0;
+  kernel = (!sse2 && __builtin_cpu_supports("avx2")) ? &kernel_avx2 : &kernel_sse2;
+
   const int n = atom->ntypes + 1;
   if (n != ncontact) {
     delete[] contact;
@@ -182,9 +201,8 @@ double PairGranularHertzMindlin::init_one(int i, int j)
 }
 
 /* ----------------------------------------------------------------------
-   PairGranular::compute() with GranularModel::check_contact(),
-   calculate_forces() and the three sub-models inlined. Comments name the
-   stock statements each block reproduces; keep their operation order.
+   PairGranular::compute() with GranularModel::check_contact() inlined and
+   calculate_forces() in contact_lanes(), four passes per atom (see top)
 ------------------------------------------------------------------------- */
 
 void PairGranularHertzMindlin::compute(int eflag, int vflag)
@@ -308,7 +326,7 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
     }
 
     // Pass 3: the contact model, lane by lane (vectorised)
-    contact_forces(n, L, radi, omega[i], dt, history_update);
+    kernel(n, L, radi, omega[i], dt, history_update);
 
     // Pass 4: sums in neighbour order, as the stock loop adds them
     for (int k = 0; k < n; k++) {
@@ -367,14 +385,14 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
    (damping's guard, the frame update, the Coulomb cap) are selects here, so
    the loop vectorises: IEEE sqrt and divide are correctly rounded in vector
    registers as in scalar ones, so every lane is the scalar result to the
-   bit. Compiled also for AVX2, picked at run time (no FMA: not in AVX2's
-   target, and -ffp-contract=off).
+   bit. Inlined into two kernels, plain x86-64 (SSE2, 2 lanes) and AVX2 (4
+   lanes; FMA is not part of it, and -ffp-contract=off), chosen in
+   init_style().
 ------------------------------------------------------------------------- */
 
-
-__attribute__((target_clones("avx2", "default")))
-void PairGranularHertzMindlin::contact_forces(int n, Lanes &L, double radi, const double *wi, double dt,
-                                              bool history_update)
+static inline __attribute__((always_inline)) void contact_lanes(int n, PairGranularHertzMindlin::Lanes &L,
+                                                                double radi, const double *wi, double dt,
+                                                                bool history_update)
 {
   const double update = history_update ? 1.0 : 0.0;    // a bool select would not vectorise
   const double wi0 = wi[0], wi1 = wi[1], wi2 = wi[2];
@@ -492,6 +510,18 @@ void PairGranularHertzMindlin::contact_forces(int n, Lanes &L, double radi, cons
     di_[k] = radi - 0.5 * delta;
     dj_[k] = radj - 0.5 * delta;
   }
+}
+
+__attribute__((target("avx2"))) static void kernel_avx2(int n, PairGranularHertzMindlin::Lanes &L, double radi,
+                                                        const double *wi, double dt, bool history_update)
+{
+  contact_lanes(n, L, radi, wi, dt, history_update);
+}
+
+static void kernel_sse2(int n, PairGranularHertzMindlin::Lanes &L, double radi, const double *wi, double dt,
+                        bool history_update)
+{
+  contact_lanes(n, L, radi, wi, dt, history_update);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -23,6 +23,18 @@ class PairGranularHertzMindlin : public PairGranular {
   void init_style() override;
   double init_one(int, int) override;
 
+  // one atom's touching contacts, an array per quantity (vectorisable)
+  struct Lanes {
+    static constexpr int NARRAY = 29;
+    double *block = nullptr;    // all NARRAY arrays, maxtouched each
+    // in: offset, partner radius, masses, frozen flags, constants, relative
+    // velocity, partner's angular velocity; in and out: Mindlin history
+    double *dx0, *dx1, *dx2, *radj, *mi, *mj, *fi, *fj, *kn, *damp, *kt, *mu;
+    double *vr0, *vr1, *vr2, *wj0, *wj1, *wj2, *h0, *h1, *h2;
+    // out: force on i, -(n x fs), lever arms r - delta/2 of i and j
+    double *f0, *f1, *f2, *t0, *t1, *t2, *di, *dj;
+  };
+
  private:
   // per type pair constants, read from the stock model of that pair
   struct Contact {
@@ -36,21 +48,11 @@ class PairGranularHertzMindlin : public PairGranular {
   int *touched;        // one atom's touching neighbours (indices in its list)
   int maxtouched;      // allocated size of touched and of each lane array
 
-  // one atom's touching contacts, an array per quantity (vectorisable)
-  struct Lanes {
-    static constexpr int NARRAY = 29;
-    double *block = nullptr;    // all NARRAY arrays, maxtouched each
-    // in: offset, partner radius, masses, frozen flags, constants, relative
-    // velocity, partner's angular velocity; in and out: Mindlin history
-    double *dx0, *dx1, *dx2, *radj, *mi, *mj, *fi, *fj, *kn, *damp, *kt, *mu;
-    double *vr0, *vr1, *vr2, *wj0, *wj1, *wj2, *h0, *h1, *h2;
-    // out: force on i, -(n x fs), lever arms r - delta/2 of i and j
-    double *f0, *f1, *f2, *t0, *t1, *t2, *di, *dj;
-  };
   Lanes lanes;
 
   void grow_lanes(int);
-  static void contact_forces(int, Lanes &, double, const double *, double, bool);
+  // the contact model over n lanes: an SSE2 or an AVX2 build of one loop
+  void (*kernel)(int n, Lanes &, double radi, const double *wi, double dt, bool history_update);
 
   std::string unsupported(Granular_NS::GranularModel *) const;
   Contact constants_of(Granular_NS::GranularModel *) const;

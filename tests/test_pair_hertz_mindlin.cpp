@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ostream>
 
 namespace {
@@ -223,6 +224,14 @@ TEST_P(PairFastCase, SameAsPairGranular)
   expect_same(stock, fast);
   EXPECT_EQ(stock.touching, fast.touching);
   EXPECT_EQ(stock.sliding, fast.sliding);
+
+  // the plain x86-64 kernel (the one above is AVX2 where the CPU has it)
+  setenv("HELESHAW_PAIR_KERNEL", "sse2", 1);
+  restart_lmp();
+  run_case("granular/hertz/mindlin", c, c.steps);
+  unsetenv("HELESHAW_PAIR_KERNEL");
+  SCOPED_TRACE("SSE2 kernel");
+  expect_same(stock, state());
 
   // coverage: a dense bed, the clump in it, history handed over many times
   EXPECT_GT(stock.touching, 200) << "a dense bed has more than one contact per grain";
