@@ -165,6 +165,7 @@ void PairGranularHertzMindlin::init_style()
 
   // AVX2 where the CPU has it; HELESHAW_PAIR_KERNEL=sse2 forces the plain
   // kernel (the tests run both: they must agree with pair granular alike)
+  __builtin_cpu_init();    // needed before __builtin_cpu_supports outside main()
   const char *want = getenv("HELESHAW_PAIR_KERNEL");
   const bool sse2 = want && strcmp(want, "sse2") == 0;
   kernel = (!sse2 && __builtin_cpu_supports("avx2")) ? &kernel_avx2 : &kernel_sse2;
