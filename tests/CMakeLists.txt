@@ -37,6 +37,13 @@ add_test(NAME mpi2.parallel_equals_serial
 set_tests_properties(mpi2.parallel_equals_serial PROPERTIES ENVIRONMENT "${MPI_TEST_ENV}"
   PROCESSORS 2 TIMEOUT 600)
 
+# pair granular/hertz/mindlin against pair granular on 2 ranks, newton off
+add_test(NAME mpi2.pair_fast_equals_stock
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pair_equal.sh ${PROJECT_BINARY_DIR}/bin/lmp
+          ${MPIEXEC_EXECUTABLE} ${PROJECT_BINARY_DIR}/pair-equal)
+set_tests_properties(mpi2.pair_fast_equals_stock PROPERTIES ENVIRONMENT "${MPI_TEST_ENV}"
+  PROCESSORS 2 TIMEOUT 300 PASS_REGULAR_EXPRESSION "^identical: ")
+
 # The decks, through the same `lmp` wrapper a user runs: the quick preset's
 # pour, then a short release into that bed.
 set(DECK_OUT ${PROJECT_BINARY_DIR}/deck-tests)
