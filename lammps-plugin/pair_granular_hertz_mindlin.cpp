@@ -27,8 +27,9 @@
    torques and history scattered in neighbour order, so every sum is added
    up as in the stock loop.
 
-   Any other model is refused at pair_coeff (and again at init, for models
-   that come from mixing or a restart file) with the reason.
+   Any other model is refused at pair_coeff with the reason; init checks
+   every type pair's model again (a guard: mixing accepted models, or
+   reading this style's restart file, gives accepted models only).
 ------------------------------------------------------------------------- */
 
 #include "pair_granular_hertz_mindlin.h"
