@@ -6,10 +6,18 @@ add_library(heleshawplugin MODULE
   fix_dem_guard.cpp
   fix_wall_cell.cpp
   compute_intruder_wall.cpp
+  pair_granular_hertz_mindlin.cpp
   sphere_bins.cpp)
-# GRANULAR: GranularModel, the contact model fix wall/cell shares with fix wall/gran
+# GRANULAR/: GranularModel (fix wall/cell shares fix wall/gran's contact model) and
+# PairGranular (pair granular/hertz/mindlin derives from it)
 target_include_directories(heleshawplugin PRIVATE ${LAMMPS_HEADER_DIR} ${LAMMPS_HEADER_DIR}/GRANULAR)
 target_link_libraries(heleshawplugin PRIVATE LAMMPS::lammps)
 target_compile_options(heleshawplugin PRIVATE -Wall -Wextra)
 set_target_properties(heleshawplugin PROPERTIES PREFIX "" SUFFIX ".so"
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins LINK_FLAGS "-rdynamic")
+# bitwise agreement with pair granular: no fused multiply-add contraction
+# (LAMMPS is built for plain x86-64, which has none). The contact loop
+# vectorises with -fno-math-errno (sqrt inline) and -fno-trapping-math
+# (both sides of a select computed): neither changes a result.
+set_source_files_properties(pair_granular_hertz_mindlin.cpp PROPERTIES
+  COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")

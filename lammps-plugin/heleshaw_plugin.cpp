@@ -11,6 +11,7 @@
 #include "fix_dem_guard.h"
 #include "fix_pour_uniform.h"
 #include "fix_wall_cell.h"
+#include "pair_granular_hertz_mindlin.h"
 
 using namespace LAMMPS_NS;
 
@@ -27,6 +28,11 @@ static Fix *dem_guard_creator(LAMMPS *lmp, int argc, char **argv)
 static Fix *wall_cell_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixWallCell(lmp, argc, argv);
+}
+
+static Pair *granular_hertz_mindlin_creator(LAMMPS *lmp)
+{
+  return new PairGranularHertzMindlin(lmp);
 }
 
 static Compute *intruder_wall_creator(LAMMPS *lmp, int argc, char **argv)
@@ -63,5 +69,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "intruder/wall";
   plugin.info = "rigid intruder next to a wall: displacements, rotation, gap, forces";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &intruder_wall_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "pair";
+  plugin.name = "granular/hertz/mindlin";
+  plugin.info = "pair granular for hertz/material + coeff_restitution + mindlin only, bitwise equal, faster";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &granular_hertz_mindlin_creator;
   (*register_plugin)(&plugin, lmp);
 }

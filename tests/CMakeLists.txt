@@ -24,6 +24,7 @@ heleshaw_gtest(test_intruder_body)
 heleshaw_gtest(test_dem_guard)
 heleshaw_gtest(test_impacts)
 heleshaw_gtest(test_wall_cell)
+heleshaw_gtest(test_pair_hertz_mindlin)
 
 # 2 ranks against 1: one executable under mpirun, a second LAMMPS on MPI_COMM_SELF
 add_executable(test_parallel test_parallel.cpp mpi_main.cpp)
@@ -44,6 +45,13 @@ add_test(NAME mpi2.wall_cell
           $<TARGET_FILE:test_wall_cell> --gtest_filter=*SameAsStock*:*RestartContinues*:*IntruderWallReads*
           ${MPIEXEC_POSTFLAGS})
 set_tests_properties(mpi2.wall_cell PROPERTIES ENVIRONMENT "${MPI_TEST_ENV}" PROCESSORS 2 TIMEOUT 300)
+
+# pair granular/hertz/mindlin against pair granular on 2 ranks, newton off
+add_test(NAME mpi2.pair_fast_equals_stock
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pair_equal.sh ${PROJECT_BINARY_DIR}/bin/lmp
+          ${MPIEXEC_EXECUTABLE} ${PROJECT_BINARY_DIR}/pair-equal)
+set_tests_properties(mpi2.pair_fast_equals_stock PROPERTIES ENVIRONMENT "${MPI_TEST_ENV}"
+  PROCESSORS 2 TIMEOUT 300 PASS_REGULAR_EXPRESSION "^identical: ")
 
 # The decks, through the same `lmp` wrapper a user runs: the quick preset's
 # pour, then a short release into that bed.

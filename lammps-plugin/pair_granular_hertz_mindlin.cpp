@@ -1,0 +1,545 @@
+/* ----------------------------------------------------------------------
+   pair granular/hertz/mindlin
+
+   pair_style granular/hertz/mindlin [cutoff]
+   pair_coeff I J hertz/material E e nu tangential mindlin kt|NULL 1.0 mu
+              damping coeff_restitution [cutoff c]
+
+   pair granular (LAMMPS 4Feb2025) for exactly this model. Everything but
+   compute() is PairGranular's: coefficient parsing and mixing, the neighbor
+   history fix (same ID, same 3 values per pair: the Mindlin displacement),
+   rigid-body and frozen masses, restart files, single(). So the two styles
+   read each other's restart files and a deck switches by one word.
+
+   compute() is pair granular's loop with GranularModel::calculate_forces()
+   and its hertz/material, coeff_restitution and mindlin sub-models inlined:
+   the same floating-point operations in the same order, so forces, torques
+   and history agree bit for bit (tests/test_pair_hertz_mindlin.cpp). What
+   it saves: the virtual sub-model calls, the copies into and out of the
+   model object, the per-pair model lookup and the work pair granular does
+   for non-touching neighbours (Reff, zeroing history already zero) and
+   for features this model lacks (rolling, twisting, heat, svector).
+
+   The loop over an atom's neighbours runs in four passes: the touching
+   ones are listed without a branch (one on it is mispredicted often),
+   their inputs gathered into lanes (an array per quantity), the contact
+   model computed lane by lane, vectorised and branch-free, and the forces,
+   torques and history scattered in neighbour order, so every sum is added
+   up as in the stock loop.
+
+   Any other model is refused at pair_coeff with the reason; init checks
+   every type pair's model again (a guard: mixing accepted models, or
+   reading this style's restart file, gives accepted models only).
+------------------------------------------------------------------------- */
+
+#include "pair_granular_hertz_mindlin.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix.h"
+#include "fix_neigh_history.h"
+#include "force.h"
+#include "gran_sub_mod.h"
+#include "gran_sub_mod_damping.h"
+#include "gran_sub_mod_normal.h"
+#include "gran_sub_mod_tangential.h"
+#include "granular_model.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace Granular_NS;
+
+// the frame-update threshold of gran_sub_mod_tangential.cpp
+static constexpr double EPSILON = 1e-10;
+
+// the contact model over lanes, two builds (defined after compute())
+static void kernel_avx2(int, PairGranularHertzMindlin::Lanes &, double, const double *, double, bool);
+static void kernel_sse2(int, PairGranularHertzMindlin::Lanes &, double, const double *, double, bool);
+
+/* ---------------------------------------------------------------------- */
+
+PairGranularHertzMindlin::PairGranularHertzMindlin(LAMMPS *lmp) :
+    PairGranular(lmp), contact(nullptr), ncontact(0), touched(nullptr), maxtouched(0), kernel(nullptr)
+{
+}
+
+PairGranularHertzMindlin::~PairGranularHertzMindlin()
+{
+  delete[] contact;
+  memory->destroy(touched);
+  memory->destroy(lanes.block);
+}
+
+/* ----------------------------------------------------------------------
+   why this style cannot compute model m ("" if it can)
+------------------------------------------------------------------------- */
+
+std::string PairGranularHertzMindlin::unsupported(GranularModel *m) const
+{
+  if (m->normal_model->name != "hertz/material")
+    return "normal model " + m->normal_model->name + " (only hertz/material)";
+  if (m->damping_model->name != "coeff_restitution")
+    return "damping model " + m->damping_model->name +
+        " (only coeff_restitution; viscoelastic is pair granular's default when none is given)";
+  if (m->tangential_model->name != "mindlin")
+    return "tangential model " + m->tangential_model->name + " (only mindlin)";
+  if (m->tangential_model->coeffs[1] != 1.0)
+    return "tangential mindlin damping ratio xt = " + std::to_string(m->tangential_model->coeffs[1]) +
+        " (only 1.0)";
+  // GranularModel::init() has made every unset sub-model "none"
+  const GranSubMod *rolling = m->sub_models[ROLLING], *twisting = m->sub_models[TWISTING];
+  const GranSubMod *heat = m->sub_models[HEAT];
+  if (rolling && rolling->name != "none")
+    return "rolling model " + rolling->name + " (no rolling resistance)";
+  if (twisting && twisting->name != "none")
+    return "twisting model " + twisting->name + " (no twisting resistance)";
+  if (heat && heat->name != "none") return "heat model " + heat->name + " (no heat conduction)";
+  if (m->limit_damping) return "limit_damping (not supported)";
+  return "";
+}
+
+/* ----------------------------------------------------------------------
+   the constants of model m, bitwise as its sub-models hold them. The
+   normal stiffness and the damping prefactor are protected members (and
+   the former depends on whether the model was mixed), so they are read
+   through the sub-models' public force functions at unit arguments, which
+   return them exactly: k*1*1 and damp*sqrt(1*1/1)*-(-1). The Mindlin
+   stiffness is derived from public coefficients as coeffs_to_local() does.
+------------------------------------------------------------------------- */
+
+PairGranularHertzMindlin::Contact PairGranularHertzMindlin::constants_of(GranularModel *m) const
+{
+  Contact c;
+  m->contact_radius = 1.0;
+  m->delta = 1.0;
+  c.kn = m->normal_model->calculate_forces();
+
+  m->meff = 1.0;
+  m->Fnormal = 1.0;
+  m->vnnr = -1.0;
+  c.damp = m->damping_model->calculate_forces();
+  if (c.damp != m->damping_model->get_damp_prefactor())
+    error->all(FLERR, "Pair granular/hertz/mindlin: damping prefactor probe disagrees");
+
+  // GranSubModTangentialMindlin::coeffs_to_local() with mix_stiffnessG()
+  c.kt = m->tangential_model->coeffs[0];
+  if (c.kt == -1) {
+    const double Emod = m->normal_model->get_emod();
+    const double poiss = m->normal_model->get_poiss();
+    const double factor1 = 2 * (2 - poiss) * (1 + poiss) / Emod;
+    c.kt = 8.0 * (1 / (factor1 + factor1));
+  }
+  c.mu = m->tangential_model->coeffs[2];
+  return c;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranularHertzMindlin::coeff(int narg, char **arg)
+{
+  PairGranular::coeff(narg, arg);
+
+  // the model just assigned to these type pairs
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  const int i = ilo, j = (jlo > ilo) ? jlo : ilo;
+  if (i > ihi || j > jhi) return;    // no pair: PairGranular::coeff has refused already
+  const std::string why = unsupported(models_list[types_indices[i][j]]);
+  if (!why.empty())
+    error->all(FLERR, "Pair granular/hertz/mindlin does not compute {}; use pair_style granular", why);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranularHertzMindlin::init_style()
+{
+  PairGranular::init_style();
+
+  // AVX2 where the CPU has it; HELESHAW_PAIR_KERNEL=sse2 forces the plain
+  // kernel (the tests run both: they must agree with pair granular alike)
+  __builtin_cpu_init();    // needed before __builtin_cpu_supports outside main()
+  const char *want = getenv("HELESHAW_PAIR_KERNEL");
+  const bool sse2 = want && strcmp(want, "sse2") == 0;
+  kernel = (!sse2 && __builtin_cpu_supports("avx2")) ? &kernel_avx2 : &kernel_sse2;
+
+  const int n = atom->ntypes + 1;
+  if (n != ncontact) {
+    delete[] contact;
+    contact = new Contact[n * n];
+    ncontact = n;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   after PairGranular::init_one (which mixes missing pairs): check the
+   pair's model and keep its constants
+------------------------------------------------------------------------- */
+
+double PairGranularHertzMindlin::init_one(int i, int j)
+{
+  const double cutoff = PairGranular::init_one(i, j);
+  GranularModel *m = models_list[types_indices[i][j]];
+
+  const std::string why = unsupported(m);
+  if (!why.empty())
+    error->all(FLERR, "Pair granular/hertz/mindlin does not compute {} (types {} {}); use pair_style granular",
+               why, i, j);
+  // compute() assumes the stock layout for this model: 3 Mindlin values from 0
+  if (get_size_history() != 3 || m->tangential_model->history_index != 0)
+    error->all(FLERR, "Pair granular/hertz/mindlin: unexpected history layout (size {}, index {})",
+               get_size_history(), m->tangential_model->history_index);
+
+  contact[i * ncontact + j] = contact[j * ncontact + i] = constants_of(m);
+  return cutoff;
+}
+
+/* ----------------------------------------------------------------------
+   PairGranular::compute() with GranularModel::check_contact() inlined and
+   calculate_forces() in contact_lanes(), four passes per atom (see top)
+------------------------------------------------------------------------- */
+
+void PairGranularHertzMindlin::compute(int eflag, int vflag)
+{
+  // stock: models_list[i]->history_update; no history update in setup
+  const bool history_update = update->setupflag == 0;
+  const double dt = update->dt;
+
+  ev_init(eflag, vflag);
+
+  // rigid body masses of owned and ghost atoms, as pair granular
+  if (fix_rigid && neighbor->ago == 0) {
+    int tmp;
+    int *body = (int *) fix_rigid->extract("body", tmp);
+    auto mass_body = (double *) fix_rigid->extract("masstotal", tmp);
+    if (atom->nmax > nmax) {
+      memory->destroy(mass_rigid);
+      nmax = atom->nmax;
+      memory->create(mass_rigid, nmax, "pair:mass_rigid");
+    }
+    const int nlocal = atom->nlocal;
+    for (int i = 0; i < nlocal; i++)
+      if (body[i] >= 0) mass_rigid[i] = mass_body[body[i]];
+      else mass_rigid[i] = 0.0;
+    comm->forward_comm(this);
+  }
+
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  int *type = atom->type;
+  double **omega = atom->omega;
+  double **torque = atom->torque;
+  double *radius = atom->radius;
+  double *rmass = atom->rmass;
+  int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  double *special_lj = force->special_lj;
+  const double *rigid = fix_rigid ? mass_rigid : nullptr;
+  const int freeze = freeze_group_bit;
+  const int nc = ncontact;
+
+  const int inum = list->inum;
+  int *ilist = list->ilist;
+  int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  int **firsttouch = fix_history->firstflag;
+  double **firsthistory = fix_history->firstvalue;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
+    const double radi = radius[i];
+    const Contact *crow = contact + type[i] * nc;
+    int *touch = firsttouch[i];
+    double *allhistory = firsthistory[i];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+
+    // Pass 1: which neighbours touch (about half in a dense bed), listed
+    // without a branch: one on it would be mispredicted often.
+    if (jnum > maxtouched) grow_lanes(jnum);
+    int n = 0;
+    for (int jj = 0; jj < jnum; jj++) {
+      int j = jlist[jj];
+      if (special_lj[sbmask(j)] == 0) continue;
+      j &= NEIGHMASK;
+
+      // check_contact(): dx = xi - xj, rsq, radsum; touch() is rsq < radsum^2
+      const double dx0 = xi0 - x[j][0], dx1 = xi1 - x[j][1], dx2 = xi2 - x[j][2];
+      const double rsq = dx0 * dx0 + dx1 * dx1 + dx2 * dx2;
+      const double radsum = radi + radius[j];
+      const int now = rsq < radsum * radsum;
+
+      // stock zeroes every non-touching pair's history each step; a pair
+      // with touch 0 has zero history already (fix neigh/history sets it
+      // so on rebuilds, this loop when a contact ends)
+      if (touch[jj] && !now) {
+        double *history = &allhistory[3 * jj];
+        history[0] = history[1] = history[2] = 0.0;
+      }
+      touch[jj] = now;
+      touched[n] = jj;
+      n += now;
+    }
+
+    // Pass 2: gather the touching pairs' inputs into lanes
+    double mi = rmass[i];
+    if (rigid && rigid[i] > 0.0) mi = rigid[i];
+    const double frozen_i = (mask[i] & freeze) ? 1.0 : 0.0;
+    Lanes &L = lanes;
+    for (int k = 0; k < n; k++) {
+      const int jj = touched[k];
+      const int j = jlist[jj] & NEIGHMASK;
+      L.dx0[k] = xi0 - x[j][0];
+      L.dx1[k] = xi1 - x[j][1];
+      L.dx2[k] = xi2 - x[j][2];
+      L.radj[k] = radius[j];
+      double mj = rmass[j];
+      if (rigid && rigid[j] > 0.0) mj = rigid[j];
+      L.mi[k] = mi;
+      L.mj[k] = mj;
+      L.fi[k] = frozen_i;
+      L.fj[k] = (mask[j] & freeze) ? 1.0 : 0.0;
+      const Contact &c = crow[type[j]];
+      L.kn[k] = c.kn;
+      L.damp[k] = c.damp;
+      L.kt[k] = c.kt;
+      L.mu[k] = c.mu;
+      L.vr0[k] = v[i][0] - v[j][0];
+      L.vr1[k] = v[i][1] - v[j][1];
+      L.vr2[k] = v[i][2] - v[j][2];
+      L.wj0[k] = omega[j][0];
+      L.wj1[k] = omega[j][1];
+      L.wj2[k] = omega[j][2];
+      const double *history = &allhistory[3 * jj];
+      L.h0[k] = history[0];
+      L.h1[k] = history[1];
+      L.h2[k] = history[2];
+    }
+
+    // Pass 3: the contact model, lane by lane (vectorised)
+    kernel(n, L, radi, omega[i], dt, history_update);
+
+    // Pass 4: sums in neighbour order, as the stock loop adds them
+    for (int k = 0; k < n; k++) {
+      const int jj = touched[k];
+      int j = jlist[jj];
+      const double factor_lj = special_lj[sbmask(j)];
+      j &= NEIGHMASK;
+      double *history = &allhistory[3 * jj];
+      history[0] = L.h0[k];
+      history[1] = L.h1[k];
+      history[2] = L.h2[k];
+
+      double fx = L.f0[k], fy = L.f1[k], fz = L.f2[k];
+      const double t0 = L.t0[k], t1 = L.t1[k], t2 = L.t2[k];
+      const double di = L.di[k], dj = L.dj[k];
+      double ti0 = t0 * di, ti1 = t1 * di, ti2 = t2 * di;
+      double tj0 = t0 * dj, tj1 = t1 * dj, tj2 = t2 * dj;
+      if (factor_lj != 1.0) {    // multiplying by 1.0 is exact: skip it
+        fx *= factor_lj;
+        fy *= factor_lj;
+        fz *= factor_lj;
+        ti0 *= factor_lj;
+        ti1 *= factor_lj;
+        ti2 *= factor_lj;
+        tj0 *= factor_lj;
+        tj1 *= factor_lj;
+        tj2 *= factor_lj;
+      }
+
+      f[i][0] += fx;
+      f[i][1] += fy;
+      f[i][2] += fz;
+      torque[i][0] += ti0;
+      torque[i][1] += ti1;
+      torque[i][2] += ti2;
+      if (newton_pair || j < nlocal) {
+        f[j][0] -= fx;
+        f[j][1] -= fy;
+        f[j][2] -= fz;
+        torque[j][0] += tj0;
+        torque[j][1] += tj1;
+        torque[j][2] += tj2;
+      }
+
+      if (evflag)
+        ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fx, fy, fz, L.dx0[k], L.dx1[k], L.dx2[k]);
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   GranularModel::calculate_forces() with hertz/material, coeff_restitution
+   and mindlin (xt = 1) for n contacts of atom i (radius radi, angular
+   velocity wi), one lane each. Comments name the stock statements each
+   block reproduces; keep their operation order. Branches of the stock code
+   (damping's guard, the frame update, the Coulomb cap) are selects here, so
+   the loop vectorises: IEEE sqrt and divide are correctly rounded in vector
+   registers as in scalar ones, so every lane is the scalar result to the
+   bit. Inlined into two kernels, plain x86-64 (SSE2, 2 lanes) and AVX2 (4
+   lanes; FMA is not part of it, and -ffp-contract=off), chosen in
+   init_style().
+------------------------------------------------------------------------- */
+
+static inline __attribute__((always_inline)) void contact_lanes(int n, PairGranularHertzMindlin::Lanes &L,
+                                                                double radi, const double *wi, double dt,
+                                                                bool history_update)
+{
+  const double update = history_update ? 1.0 : 0.0;    // a bool select would not vectorise
+  const double wi0 = wi[0], wi1 = wi[1], wi2 = wi[2];
+  const double *__restrict dx0 = L.dx0, *__restrict dx1 = L.dx1, *__restrict dx2 = L.dx2;
+  const double *__restrict radj_ = L.radj, *__restrict mi_ = L.mi, *__restrict mj_ = L.mj;
+  const double *__restrict fi_ = L.fi, *__restrict fj_ = L.fj;
+  const double *__restrict kn = L.kn, *__restrict dampc = L.damp, *__restrict kt = L.kt;
+  const double *__restrict mu = L.mu;
+  const double *__restrict vr0 = L.vr0, *__restrict vr1 = L.vr1, *__restrict vr2 = L.vr2;
+  const double *__restrict wj0 = L.wj0, *__restrict wj1 = L.wj1, *__restrict wj2 = L.wj2;
+  double *__restrict h0_ = L.h0, *__restrict h1_ = L.h1, *__restrict h2_ = L.h2;
+  double *__restrict f0 = L.f0, *__restrict f1 = L.f1, *__restrict f2 = L.f2;
+  double *__restrict t0 = L.t0, *__restrict t1 = L.t1, *__restrict t2 = L.t2;
+  double *__restrict di_ = L.di, *__restrict dj_ = L.dj;
+
+#pragma GCC ivdep
+  for (int k = 0; k < n; k++) {
+    // check_contact(): radsum, Reff
+    const double radj = radj_[k];
+    const double rsq = dx0[k] * dx0[k] + dx1[k] * dx1[k] + dx2[k] * dx2[k];
+    const double radsum = radi + radj;
+    const double Reff = radi * radj / radsum;
+
+    // effective mass: rigid bodies count whole (gathered), a frozen partner is a wall
+    const double mi = mi_[k], mj = mj_[k];
+    double meff = mi * mj / (mi + mj);
+    meff = (fi_[k] != 0.0) ? mj : meff;
+    meff = (fj_[k] != 0.0) ? mi : meff;
+
+    // calculate_forces(): geometry
+    const double r = sqrt(rsq);
+    const double rinv = 1.0 / r;
+    const double delta = radsum - r;
+    const double dR = delta * Reff;
+    const double nx0 = rinv * dx0[k], nx1 = rinv * dx1[k], nx2 = rinv * dx2[k];
+
+    // relative velocity, its normal and tangential parts
+    const double vnnr = vr0[k] * nx0 + vr1[k] * nx1 + vr2[k] * nx2;
+    const double vt0 = vr0[k] - vnnr * nx0, vt1 = vr1[k] - vnnr * nx1, vt2 = vr2[k] - vnnr * nx2;
+
+    // surface velocity from rotation: vtr = vt - (radi wi + radj wj) x n
+    const double wr0 = radi * wi0 + radj * wj0[k];
+    const double wr1 = radi * wi1 + radj * wj1[k];
+    const double wr2 = radi * wi2 + radj * wj2[k];
+    const double vtr0 = vt0 - (wr1 * nx2 - wr2 * nx1);
+    const double vtr1 = vt1 - (wr2 * nx0 - wr0 * nx2);
+    const double vtr2 = vt2 - (wr0 * nx1 - wr1 * nx0);
+
+    // hertz/material: contact radius, elastic normal force
+    const double a = sqrt(dR);
+    const double Fnormal = kn[k] * a * delta;
+
+    // coeff_restitution (Tsuji form): damp sqrt(meff Fn / delta) vn;
+    // sqrt1 = delta > 0 ? MAX(0.0, s) : 0.0
+    const double s = meff * Fnormal / delta;
+    const double sqrt1 = (delta > 0.0) & !(0.0 > s) ? s : 0.0;
+    const double damp = dampc[k] * sqrt(sqrt1);    // mindlin's damp: xt = 1
+    const double Fdamp = -damp * vnnr;
+    const double Fntot = Fnormal + Fdamp;
+
+    // mindlin
+    const double Fscrit = fabs(Fntot) * mu[k];
+    const double k_scaled = kt[k] * a;
+    double h0 = h0_[k], h1 = h1_[k], h2 = h2_[k];
+
+    // (history_update: not in setup) rotate the displacement into the
+    // tangent plane keeping its length, then add this step's slip
+    const double rsht = h0 * nx0 + h1 * nx1 + h2 * nx2;
+    const bool frame = (fabs(rsht) * k_scaled) > (EPSILON * Fscrit);
+    const double shrmag = sqrt(h0 * h0 + h1 * h1 + h2 * h2);
+    const double p0 = h0 - rsht * nx0, p1 = h1 - rsht * nx1, p2 = h2 - rsht * nx2;
+    const double prjmag = sqrt(p0 * p0 + p1 * p1 + p2 * p2);
+    // every candidate value computed, then chosen: no branch (the
+    // unused ones may be inf or NaN, harmlessly)
+    const double ratio_p = shrmag / prjmag;
+    const double scale = (prjmag > 0) ? ratio_p : 0;
+    const double sp0 = scale * p0, sp1 = scale * p1, sp2 = scale * p2;
+    const double q0 = frame ? sp0 : h0, q1 = frame ? sp1 : h1, q2 = frame ? sp2 : h2;
+    const double u0 = q0 + dt * vtr0, u1 = q1 + dt * vtr1, u2 = q2 + dt * vtr2;
+    h0 = (update != 0.0) ? u0 : h0;
+    h1 = (update != 0.0) ? u1 : h1;
+    h2 = (update != 0.0) ? u2 : h2;
+
+    // fs = -damp vtr - k_scaled xi
+    const double fs0 = -damp * vtr0 - k_scaled * h0;
+    const double fs1 = -damp * vtr1 - k_scaled * h1;
+    const double fs2 = -damp * vtr2 - k_scaled * h2;
+
+    // Coulomb: cap fs at mu |Fn|, set the displacement to match (a zero
+    // displacement: no tangential force at all)
+    const double magfs = sqrt(fs0 * fs0 + fs1 * fs1 + fs2 * fs2);
+    const bool cap = magfs > Fscrit;
+    const bool moved = sqrt(h0 * h0 + h1 * h1 + h2 * h2) != 0.0;
+    const double magfs_inv = 1.0 / magfs;
+    const double ratio = Fscrit * magfs_inv;
+    const double kinv = -1.0 / k_scaled;
+    const double c0 = ratio * fs0, c1 = ratio * fs1, c2 = ratio * fs2;
+    const bool slide = cap & moved;
+    const double e0 = (c0 + damp * vtr0) * kinv, e1 = (c1 + damp * vtr1) * kinv;
+    const double e2 = (c2 + damp * vtr2) * kinv;
+    h0_[k] = slide ? e0 : h0;
+    h1_[k] = slide ? e1 : h1;
+    h2_[k] = slide ? e2 : h2;
+    const double g0 = slide ? c0 : (cap ? 0.0 : fs0);
+    const double g1 = slide ? c1 : (cap ? 0.0 : fs1);
+    const double g2 = slide ? c2 : (cap ? 0.0 : fs2);
+
+    // forces = Fntot n + fs; torques = -(n x fs) (r - delta/2) on each
+    f0[k] = Fntot * nx0 + g0;
+    f1[k] = Fntot * nx1 + g1;
+    f2[k] = Fntot * nx2 + g2;
+    t0[k] = -(nx1 * g2 - nx2 * g1);
+    t1[k] = -(nx2 * g0 - nx0 * g2);
+    t2[k] = -(nx0 * g1 - nx1 * g0);
+    di_[k] = radi - 0.5 * delta;
+    dj_[k] = radj - 0.5 * delta;
+  }
+}
+
+__attribute__((target("avx2"))) static void kernel_avx2(int n, PairGranularHertzMindlin::Lanes &L, double radi,
+                                                        const double *wi, double dt, bool history_update)
+{
+  contact_lanes(n, L, radi, wi, dt, history_update);
+}
+
+static void kernel_sse2(int n, PairGranularHertzMindlin::Lanes &L, double radi, const double *wi, double dt,
+                        bool history_update)
+{
+  contact_lanes(n, L, radi, wi, dt, history_update);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranularHertzMindlin::grow_lanes(int n)
+{
+  maxtouched = n;
+  memory->destroy(touched);
+  memory->create(touched, n, "pair:touched");
+  memory->destroy(lanes.block);
+  memory->create(lanes.block, Lanes::NARRAY * n, "pair:lanes");
+  double **arrays[Lanes::NARRAY] = {&lanes.dx0, &lanes.dx1, &lanes.dx2, &lanes.radj, &lanes.mi,
+                                    &lanes.mj, &lanes.fi, &lanes.fj, &lanes.kn, &lanes.damp,
+                                    &lanes.kt, &lanes.mu, &lanes.vr0, &lanes.vr1, &lanes.vr2,
+                                    &lanes.wj0, &lanes.wj1, &lanes.wj2, &lanes.h0, &lanes.h1,
+                                    &lanes.h2, &lanes.f0, &lanes.f1, &lanes.f2, &lanes.t0,
+                                    &lanes.t1, &lanes.t2, &lanes.di, &lanes.dj};
+  for (int a = 0; a < Lanes::NARRAY; a++) *arrays[a] = lanes.block + a * n;
+}

@@ -1,0 +1,63 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   pair granular/hertz/mindlin: pair granular specialised to the project's
+   one contact model (hertz/material, damping coeff_restitution, tangential
+   mindlin with xt = 1, nothing else), with the same pair_coeff syntax,
+   history layout, restart data and results to the last bit.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_PAIR_GRANULAR_HERTZ_MINDLIN_H
+#define LMP_PAIR_GRANULAR_HERTZ_MINDLIN_H
+
+#include "pair_granular.h"
+
+#include <string>
+
+namespace LAMMPS_NS {
+
+class PairGranularHertzMindlin : public PairGranular {
+ public:
+  PairGranularHertzMindlin(class LAMMPS *);
+  ~PairGranularHertzMindlin() override;
+  void compute(int, int) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+
+  // one atom's touching contacts, an array per quantity (vectorisable)
+  struct Lanes {
+    static constexpr int NARRAY = 29;
+    double *block = nullptr;    // all NARRAY arrays, maxtouched each
+    // in: offset, partner radius, masses, frozen flags, constants, relative
+    // velocity, partner's angular velocity; in and out: Mindlin history
+    double *dx0, *dx1, *dx2, *radj, *mi, *mj, *fi, *fj, *kn, *damp, *kt, *mu;
+    double *vr0, *vr1, *vr2, *wj0, *wj1, *wj2, *h0, *h1, *h2;
+    // out: force on i, -(n x fs), lever arms r - delta/2 of i and j
+    double *f0, *f1, *f2, *t0, *t1, *t2, *di, *dj;
+  };
+
+ private:
+  // per type pair constants, read from the stock model of that pair
+  struct Contact {
+    double kn;       // Hertz stiffness: Fn = kn a delta, a = sqrt(delta Reff)
+    double damp;     // coeff_restitution prefactor: Fdamp = -damp sqrt(meff Fn / delta) vn
+    double kt;       // Mindlin stiffness: Ft = -kt a xi
+    double mu;       // Coulomb friction
+  };
+  Contact *contact;    // (ntypes+1)^2, row major by itype
+  int ncontact;        // its allocated ntypes+1
+  int *touched;        // one atom's touching neighbours (indices in its list)
+  int maxtouched;      // allocated size of touched and of each lane array
+
+  Lanes lanes;
+
+  void grow_lanes(int);
+  // the contact model over n lanes: an SSE2 or an AVX2 build of one loop
+  void (*kernel)(int n, Lanes &, double radi, const double *wi, double dt, bool history_update);
+
+  std::string unsupported(Granular_NS::GranularModel *) const;
+  Contact constants_of(Granular_NS::GranularModel *) const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
