@@ -19,7 +19,7 @@
 #   -s STEPS     steps per run (default 20000)
 #   -c SCENES    "bed release" (default both)
 #   -r RANKS     rank counts (default "1 2")
-#   -v VARIANTS  LAMMPS variants (default "stock tuned"), from:
+#   -v VARIANTS  LAMMPS variants, comma-separated (default "stock,tuned"), from:
 #                  stock     the decks' settings: pair granular, three fix
 #                            wall/gran, grid * 1 1, no balancing
 #                  tuned     stock styles with the settings this benchmark
@@ -29,7 +29,8 @@
 #                  cellfast  both plugin styles
 #                  cellfast-tuned  both, with TUNED
 #                  NAME=ARGS a custom variant: ARGS passed to lmp, e.g.
-#                            'skin1=-var skin 1e-3'
+#                            'skin1=-var skin 1e-3' (words split as a
+#                            shell does: quote a value with spaces)
 #                a variant whose styles the project's lmp lacks is skipped
 #   -k REPEATS   runs of each (code, variant, ranks), interleaved; the
 #                fastest counts (default 1)
@@ -41,7 +42,7 @@
 set -euo pipefail
 . "$(dirname "$0")/common.sh"
 benchdir=$here/tests/bench
-steps=20000 scenes="bed release" ranks_list="1 2" variants="stock tuned" repeats=1
+steps=20000 scenes="bed release" ranks_list="1 2" variants="stock,tuned" repeats=1
 lgrid="* 1 1" N=4000 width=0.08 seed=1
 while getopts "s:c:r:v:k:g:N:w:e:h" o; do
   case $o in
@@ -70,9 +71,11 @@ if ! command -v liggghts > /dev/null; then
 fi
 ligver=$(dpkg-query -W -f '${Version}' liggghts 2> /dev/null || echo unknown)
 
-mpi() { # mpi RANKS cmd... : one rank runs without mpirun
-  local n=$1; shift
-  if [ "$n" -gt 1 ]; then mpirun --oversubscribe -np "$n" "$@"; else "$@"; fi
+mpi() { # mpi DIR RANKS cmd... : one rank without mpirun; DIR/time gets the
+  # process's wall, user and sys seconds (all ranks: mpirun waits for them)
+  local d=$1 n=$2; shift 2
+  if [ "$n" -gt 1 ]; then set -- mpirun --oversubscribe -np "$n" "$@"; fi
+  /usr/bin/time -f "%e %U %S" -o "$d/time" "$@"
 }
 
 # --- the bed and the data files (cached)
@@ -95,7 +98,8 @@ have_styles=$(lmp -h 2>&1 || true)
 has_style() { grep -q -- "$1" <<< "$have_styles"; }
 declare -A vargs
 vnames=()
-for v in $variants; do
+IFS=, read -ra vlist <<< "$variants"
+for v in "${vlist[@]}"; do
   case $v in
     *=*) vargs[${v%%=*}]=${v#*=}; vnames+=("${v%%=*}"); continue ;;
     stock) a=() ;;
@@ -119,24 +123,24 @@ done
 # --- the runs, interleaved: for each repeat, scene and rank count, LIGGGHTS
 # then every LAMMPS variant
 runs=$out/runs.txt
-echo "# scene ranks code variant repeat log dump data" > "$runs"
+echo "# scene ranks code variant repeat log dump data time" > "$runs"
 for k in $(seq 1 "$repeats"); do
   for scene in $scenes; do
     data=$bed/$scene.data
     for n in $ranks_list; do
       d=$out/$scene/np$n/liggghts-$k; mkdir -p "$d"
       grid="1 1 1"; [ "$n" -gt 1 ] && grid=$lgrid
-      mpi "$n" liggghts -in "$benchdir/in.bed_liggghts" -var data "$data" -var steps "$steps" \
+      mpi "$d" "$n" liggghts -in "$benchdir/in.bed_liggghts" -var data "$data" -var steps "$steps" \
         -var scene "$scene" -var out "$d" -var procs "$grid" -log "$d/log" > "$d/screen" 2>&1 ||
         { echo "bench_liggghts: LIGGGHTS failed, see $d/log" >&2; exit 1; }
-      echo "$scene $n liggghts - $k $d/log $d/final.dump $data" >> "$runs"
+      echo "$scene $n liggghts - $k $d/log $d/final.dump $data $d/time" >> "$runs"
       for v in "${vnames[@]}"; do
         d=$out/$scene/np$n/lammps-$v-$k; mkdir -p "$d"
         eval "a=(${vargs[$v]})"
-        mpi "$n" lmp -in "$benchdir/in.bed_lammps" -var data "$data" -var steps "$steps" \
+        mpi "$d" "$n" lmp -in "$benchdir/in.bed_lammps" -var data "$data" -var steps "$steps" \
           -var scene "$scene" -var out "$d" "${a[@]}" -log "$d/log" > "$d/screen" 2>&1 ||
           { echo "bench_liggghts: LAMMPS ($v) failed, see $d/log" >&2; exit 1; }
-        echo "$scene $n lammps $v $k $d/log $d/final.dump $data" >> "$runs"
+        echo "$scene $n lammps $v $k $d/log $d/final.dump $data $d/time" >> "$runs"
       done
     done
   done

@@ -4,8 +4,9 @@ sanity check from their final dumps.
 
 usage: liggghts_report.py RUNS_FILE
 RUNS_FILE: one run a line, whitespace separated:
-    scene ranks code variant repeat log dump data
-(code is liggghts or lammps; data is the data file the run read).
+    scene ranks code variant repeat log dump data time
+(code is liggghts or lammps; data is the data file the run read; time holds
+the process's wall, user and sys seconds, all ranks together).
 For each (scene, ranks, code, variant) the fastest repeat counts (the
 machine is shared: the least disturbed run is the best estimate); the
 physics check uses the first repeat.
@@ -146,10 +147,12 @@ def main():
     runs = [l.split() for l in open(sys.argv[1]) if l.strip() and not l.startswith("#")]
     best = OrderedDict()
     first = {}
-    for scene, ranks, code, variant, rep, log, dump, data in runs:
+    for scene, ranks, code, variant, rep, log, dump, data, tfile in runs:
         key = (scene, int(ranks), code, variant)
         p = parse_liggghts(log) if code == "liggghts" else parse_lammps(log)
         p["dump"], p["data"] = dump, data
+        w = open(tfile).read().split()[-3:]
+        p["proc_cpu"] = float(w[1]) + float(w[2])
         first.setdefault(key, p)
         p["all"] = best[key]["all"] + [p["loop"] / p["steps"]] if key in best else [p["loop"] / p["steps"]]
         if key not in best or p["loop"] < best[key]["loop"]:
@@ -164,7 +167,7 @@ def main():
             lig = next((best[k] for k in keys if k[2] == "liggghts"), None)
             print(f"\n-- {ranks} rank(s): seconds per step (best of repeats; all repeats), breakdown in s of the best run")
             print(f"{'code / variant':28s} {'s/step':>10s} {'ratio':>7s} {'Pair':>7s} {'Neigh':>7s} {'Comm':>7s} "
-                  f"{'Modify':>7s} {'Other':>7s} {'M+O':>7s} {'builds':>6s}  repeats")
+                  f"{'Modify':>7s} {'Other':>7s} {'M+O':>7s} {'builds':>6s} {'cpu/step':>10s}  repeats")
             for k in keys:
                 p = best[k]
                 ps = p["loop"] / p["steps"]
@@ -175,9 +178,11 @@ def main():
                 fmt = lambda v: f"{v:7.3f}" if v is not None else "      -"
                 print(f"{name:28s} {ps:10.4g} {ratio:7.3f} {fmt(pt.get('Pair'))} {fmt(pt.get('Neigh'))} "
                       f"{fmt(pt.get('Comm'))} {fmt(pt.get('Modify'))} {fmt(pt.get('Other'))} {mo:7.3f} "
-                      f"{p['builds']:6d}  " + " ".join(f"{a:.4g}" for a in p["all"]))
+                      f"{p['builds']:6d} {p['proc_cpu'] / p['steps']:10.4g}  " + " ".join(f"{a:.4g}" for a in p["all"]))
             print("(ratio: LAMMPS s/step over LIGGGHTS s/step, same scene and ranks; target <= 0.8."
-                  " LIGGGHTS prints no Modify time: its fixes are in Other; compare M+O)")
+                  " LIGGGHTS prints no Modify time: its fixes are in Other; compare M+O. cpu/step: user+sys"
+                  " seconds of the whole process, all ranks, set-up included, over the steps: a check on"
+                  " a shared machine, not the target)")
 
         # physics sanity: first repeat of each code at the lowest rank count
         print(f"\n-- physics check, scene {scene} (final state after the run; first repeat)")
