@@ -38,7 +38,8 @@
 #                the LAMMPS decks; "* * *" is LIGGGHTS's own choice)
 #   -N N -w WIDTH -e SEED   the bed (default 4000 grains, 0.08 m, seed 1;
 #                poured at the deck's default E, scale quick)
-# BENCH_OUT: output directory (default build/bench-liggghts)
+# BENCH_OUT: output directory (default build/bench-liggghts); BENCH_BEDS:
+# where beds and data files are cached (default build/bench-liggghts)
 set -euo pipefail
 . "$(dirname "$0")/common.sh"
 benchdir=$here/tests/bench
@@ -79,7 +80,7 @@ mpi() { # mpi DIR RANKS cmd... : one rank without mpirun; DIR/time gets the
 }
 
 # --- the bed and the data files (cached)
-bed=$out/bed-N$N-w$width-s$seed
+bed=${BENCH_BEDS:-$here/build/bench-liggghts}/bed-N$N-w$width-s$seed
 if [ ! -f "$bed/bed.restart" ]; then
   mkdir -p "$bed"
   echo "bench_liggghts: pouring the bed ($N grains, $width m wide, seed $seed) into $bed"
