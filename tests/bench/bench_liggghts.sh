@@ -32,6 +32,9 @@
 #                            'skin1=-var skin 1e-3' (words split as a
 #                            shell does: quote a value with spaces)
 #                a variant whose styles the project's lmp lacks is skipped
+#   -L VARIANTS  extra LIGGGHTS runs, comma-separated NAME=ARGS (ARGS passed to
+#                liggghts), e.g. 'skin05=-var skin 5e-4' to match a LAMMPS
+#                variant's skin; ratios are always to the default LIGGGHTS run
 #   -k REPEATS   runs of each (code, variant, ranks), interleaved; the
 #                fastest counts (default 1)
 #   -g GRID      LIGGGHTS processor grid at 2+ ranks (default "* 1 1", as
@@ -43,11 +46,11 @@
 set -euo pipefail
 . "$(dirname "$0")/common.sh"
 benchdir=$here/tests/bench
-steps=20000 scenes="bed release" ranks_list="1 2" variants="stock,tuned" repeats=1
+steps=20000 scenes="bed release" ranks_list="1 2" variants="stock,tuned" repeats=1 lvariants=""
 lgrid="* 1 1" N=4000 width=0.08 seed=1
-while getopts "s:c:r:v:k:g:N:w:e:h" o; do
+while getopts "s:c:r:v:L:k:g:N:w:e:h" o; do
   case $o in
-    s) steps=$OPTARG ;; c) scenes=$OPTARG ;; r) ranks_list=$OPTARG ;; v) variants=$OPTARG ;;
+    s) steps=$OPTARG ;; c) scenes=$OPTARG ;; r) ranks_list=$OPTARG ;; v) variants=$OPTARG ;; L) lvariants=$OPTARG ;;
     k) repeats=$OPTARG ;; g) lgrid=$OPTARG ;; N) N=$OPTARG ;; w) width=$OPTARG ;; e) seed=$OPTARG ;;
     *) sed -n '2,/^set -euo/p' "$0" | sed '$d'; exit 2 ;;
   esac
@@ -56,7 +59,7 @@ out=${BENCH_OUT:-$here/build/bench-liggghts}
 mkdir -p "$out"
 
 # the settings the tuning runs found best at 1 and 2 ranks (README, Benchmarks)
-TUNED=(-var balance static -var bal_style "shift x 20 1.02" -var ncheck "delay 0 every 1 check yes")
+TUNED=(-var skin 5e-4)
 
 # --- LIGGGHTS from Debian's packages
 if ! command -v liggghts > /dev/null; then
@@ -121,6 +124,15 @@ for v in "${vlist[@]}"; do
   vnames+=("$v")
 done
 
+declare -A largs
+lnames=(-)
+largs[-]=""
+IFS=, read -ra llist <<< "$lvariants"
+for v in "${llist[@]}"; do
+  [[ $v == *=* ]] || { echo "bench_liggghts: -L wants NAME=ARGS, got $v" >&2; exit 2; }
+  largs[${v%%=*}]=${v#*=}; lnames+=("${v%%=*}")
+done
+
 # --- the runs, interleaved: for each repeat, scene and rank count, LIGGGHTS
 # then every LAMMPS variant
 runs=$out/runs.txt
@@ -129,12 +141,15 @@ for k in $(seq 1 "$repeats"); do
   for scene in $scenes; do
     data=$bed/$scene.data
     for n in $ranks_list; do
-      d=$out/$scene/np$n/liggghts-$k; mkdir -p "$d"
-      grid="1 1 1"; [ "$n" -gt 1 ] && grid=$lgrid
-      mpi "$d" "$n" liggghts -in "$benchdir/in.bed_liggghts" -var data "$data" -var steps "$steps" \
-        -var scene "$scene" -var out "$d" -var procs "$grid" -log "$d/log" > "$d/screen" 2>&1 ||
-        { echo "bench_liggghts: LIGGGHTS failed, see $d/log" >&2; exit 1; }
-      echo "$scene $n liggghts - $k $d/log $d/final.dump $data $d/time" >> "$runs"
+      for lv in "${lnames[@]}"; do
+        d=$out/$scene/np$n/liggghts$([ "$lv" = - ] || echo "-$lv")-$k; mkdir -p "$d"
+        grid="1 1 1"; [ "$n" -gt 1 ] && grid=$lgrid
+        eval "a=(${largs[$lv]})"
+        mpi "$d" "$n" liggghts -in "$benchdir/in.bed_liggghts" -var data "$data" -var steps "$steps" \
+          -var scene "$scene" -var out "$d" -var procs "$grid" "${a[@]}" -log "$d/log" > "$d/screen" 2>&1 ||
+          { echo "bench_liggghts: LIGGGHTS ($lv) failed, see $d/log" >&2; exit 1; }
+        echo "$scene $n liggghts $lv $k $d/log $d/final.dump $data $d/time" >> "$runs"
+      done
       for v in "${vnames[@]}"; do
         d=$out/$scene/np$n/lammps-$v-$k; mkdir -p "$d"
         eval "a=(${vargs[$v]})"
@@ -151,4 +166,5 @@ echo "LAMMPS against LIGGGHTS ($(date -u +%Y-%m-%dT%H:%MZ), commit $(git -C "$he
 echo "bed $bed: $(grep -o 'MKDATA.*' "$bed/log.mkdata" | tail -1); $steps steps of 5e-8 s at E = 5 GPa"
 echo "LIGGGHTS grid at 2+ ranks: $lgrid; load average before the report: $(cut -d' ' -f1-3 /proc/loadavg)"
 for v in "${vnames[@]}"; do echo "variant $v: ${vargs[$v]:-(defaults)}"; done
+for v in "${lnames[@]:1}"; do echo "LIGGGHTS variant $v: ${largs[$v]}"; done
 "$HELESHAW_PYTHON" "$benchdir/liggghts_report.py" "$runs"

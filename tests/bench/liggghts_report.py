@@ -164,7 +164,7 @@ def main():
         print(f"\n=== scene {scene} ===")
         for ranks in sorted({k[1] for k in best if k[0] == scene}):
             keys = [k for k in best if k[0] == scene and k[1] == ranks]
-            lig = next((best[k] for k in keys if k[2] == "liggghts"), None)
+            lig = best.get((scene, ranks, "liggghts", "-"))
             print(f"\n-- {ranks} rank(s): seconds per step (best of repeats; all repeats), breakdown in s of the best run")
             print(f"{'code / variant':28s} {'s/step':>10s} {'ratio':>7s} {'Pair':>7s} {'Neigh':>7s} {'Comm':>7s} "
                   f"{'Modify':>7s} {'Other':>7s} {'M+O':>7s} {'builds':>6s} {'cpu/step':>10s}  repeats")
@@ -174,7 +174,7 @@ def main():
                 ratio = ps / (lig["loop"] / lig["steps"]) if lig else float("nan")
                 pt = p["parts"]
                 mo = pt.get("Modify", 0.0) + pt.get("Other", 0.0)
-                name = f"{k[2]} {k[3]}" if k[2] == "lammps" else "liggghts"
+                name = f"{k[2]} {k[3]}" if k[3] != "-" else k[2]
                 fmt = lambda v: f"{v:7.3f}" if v is not None else "      -"
                 print(f"{name:28s} {ps:10.4g} {ratio:7.3f} {fmt(pt.get('Pair'))} {fmt(pt.get('Neigh'))} "
                       f"{fmt(pt.get('Comm'))} {fmt(pt.get('Modify'))} {fmt(pt.get('Other'))} {mo:7.3f} "
@@ -189,7 +189,7 @@ def main():
         print(f"{'code / variant':28s} {'ranks':>5s} {'KE trans (J)':>13s} {'KE rot (J)':>12s} "
               f"{'ov g-g':>9s} {'ov g-i':>9s} {'ov g-w':>9s} {'rms disp (m)':>13s} {'rms diff vs LIGGGHTS 1':>22s}")
         ref = None
-        refkey = next((k for k in first if k[0] == scene and k[2] == "liggghts" and k[1] == 1), None)
+        refkey = (scene, 1, "liggghts", "-") if (scene, 1, "liggghts", "-") in first else None
         if refkey:
             ref, _ = read_dump(first[refkey]["dump"])
         for k in first:
@@ -209,7 +209,7 @@ def main():
                 diff = np.sqrt(((x - xr)[g] ** 2).sum(1).mean())
             ke, kr = energies(d)
             gg, gi, gw = max_overlaps(d, box)
-            name = f"{k[2]} {k[3]}" if k[2] == "lammps" else "liggghts"
+            name = f"{k[2]} {k[3]}" if k[3] != "-" else k[2]
             line = (f"{name:28s} {k[1]:5d} {ke:13.4e} {kr:12.4e} {gg:9.3e} {gi:9.3e} {gw:9.3e} "
                     f"{disp:13.4e} {diff:22.4e}")
             if (d["type"] == 2).any():
