@@ -97,6 +97,10 @@ if [ ! -f "$bed/release.data" ] || [ "$bed/bed.restart" -nt "$bed/release.data" 
     { echo "bench_liggghts: making the data files failed, see $bed/log.mkdata" >&2; exit 1; }
 fi
 
+# LIGGGHTS's fix rigid infile: ID mass xcm ycm zcm ixx iyy izz ixy ixz iyz
+# (LAMMPS 4Feb2025 adds velocities, angular momenta and image flags)
+awk 'NF > 11 {NF = 11} {print}' "$bed/release.data.inertia" > "$bed/release.data.inertia.liggghts"
+
 # --- the LAMMPS variants
 have_styles=$(lmp -h 2>&1 || true)
 has_style() { grep -q -- "$1" <<< "$have_styles"; }
