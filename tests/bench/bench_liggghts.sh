@@ -23,7 +23,7 @@
 #                  stock     the decks' settings: pair granular, three fix
 #                            wall/gran, grid * 1 1, no balancing
 #                  tuned     stock styles with the settings this benchmark
-#                            found best (TUNED below)
+#                            found best (-var tuned yes: skin 0.5 mm)
 #                  cell      -var walls cell (plugin fix wall/cell)
 #                  fast      -var pair fast (plugin pair granular/hertz/mindlin)
 #                  cellfast  both plugin styles
@@ -59,7 +59,7 @@ out=${BENCH_OUT:-$here/build/bench-liggghts}
 mkdir -p "$out"
 
 # the settings the tuning runs found best at 1 and 2 ranks (README, Benchmarks)
-TUNED=(-var skin 5e-4)
+TUNED=(-var tuned yes)   # in.bed_lammps: skin 0.5 mm
 
 # --- LIGGGHTS from Debian's packages
 if ! command -v liggghts > /dev/null; then
