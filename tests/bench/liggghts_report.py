@@ -18,13 +18,22 @@ from collections import defaultdict, OrderedDict
 import numpy as np
 
 
-def parse_lammps(path):
+def last_loop(path):
+    """The last run's Loop time line (time, procs, steps) and the text after it,
+    which both codes print in the same words."""
     text = open(path).read()
     loops = re.findall(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", text, re.M)
     if not loops:
         raise SystemExit(f"{path}: no 'Loop time' line (did the run fail? see the log)")
     t, procs, steps = loops[-1]
     last = text[text.rfind("Loop time of"):]
+    m = re.search(r"^Neighbor list builds = (\d+)", last, re.M)
+    builds = int(m.group(1)) if m else -1
+    return dict(loop=float(t), procs=int(procs), steps=int(steps), builds=builds), last
+
+
+def parse_lammps(path):
+    run, last = last_loop(path)
     parts = {}
     for name in ("Pair", "Neigh", "Comm", "Output", "Modify", "Other"):
         m = re.search(rf"^{name}\s*\|([^\n]*)", last, re.M)
@@ -33,20 +42,12 @@ def parse_lammps(path):
             # min | avg | max | %varavg | %CPU | %total ; Other: | avg | ...
             vals = [c for c in cols if c]
             parts[name] = float(vals[1] if name != "Other" else vals[0])
-    m = re.search(r"^Neighbor list builds = (\d+)", last, re.M)
-    builds = int(m.group(1)) if m else -1
     cpu = re.search(r"^([0-9.]+)% CPU use", last, re.M)
-    return dict(loop=float(t), procs=int(procs), steps=int(steps), parts=parts, builds=builds,
-                cpu=float(cpu.group(1)) if cpu else float("nan"))
+    return dict(run, parts=parts, cpu=float(cpu.group(1)) if cpu else float("nan"))
 
 
 def parse_liggghts(path):
-    text = open(path).read()
-    loops = re.findall(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", text, re.M)
-    if not loops:
-        raise SystemExit(f"{path}: no 'Loop time' line (did the run fail? see the log)")
-    t, procs, steps = loops[-1]
-    last = text[text.rfind("Loop time of"):]
+    run, last = last_loop(path)
     parts = {}
     names = {"Pair": "Pair", "Neigh": "Neigh", "Comm": "Comm", "Outpt": "Output",
              "Modify": "Modify", "Other": "Other"}
@@ -54,10 +55,7 @@ def parse_liggghts(path):
         m = re.search(rf"^{lname}\s+time \(%\) = ([0-9.eE+-]+)", last, re.M)
         if m:
             parts[name] = float(m.group(1))
-    m = re.search(r"^Neighbor list builds = (\d+)", last, re.M)
-    builds = int(m.group(1)) if m else -1
-    return dict(loop=float(t), procs=int(procs), steps=int(steps), parts=parts, builds=builds,
-                cpu=float("nan"))
+    return dict(run, parts=parts, cpu=float("nan"))
 
 
 def read_dump(path):
