@@ -19,5 +19,9 @@ set_target_properties(heleshawplugin PROPERTIES PREFIX "" SUFFIX ".so"
 # (LAMMPS is built for plain x86-64, which has none). The contact loop
 # vectorises with -fno-math-errno (sqrt inline) and -fno-trapping-math
 # (both sides of a select computed): neither changes a result.
+# fix wall/cell's fast path likewise (bitwise equal to GranularModel): no
+# contraction; sqrt inline
+set_source_files_properties(fix_wall_cell.cpp PROPERTIES
+  COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
 set_source_files_properties(pair_granular_hertz_mindlin.cpp PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")

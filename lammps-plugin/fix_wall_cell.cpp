@@ -42,6 +42,9 @@
 #include "error.h"
 #include "granular_model.h"
 #include "gran_sub_mod.h"
+#include "gran_sub_mod_damping.h"
+#include "gran_sub_mod_normal.h"
+#include "gran_sub_mod_tangential.h"
 #include "math_extra.h"
 #include "memory.h"
 #include "modify.h"
@@ -49,6 +52,7 @@
 #include "update.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -68,7 +72,8 @@ static int plane_keyword(const char *s)
 
 FixWallCell::FixWallCell(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), model(nullptr), history(nullptr), touching(nullptr),
-    fix_rigid(nullptr), mass_rigid(nullptr), nmax(0)
+    fix_rigid(nullptr), mass_rigid(nullptr), nmax(0), fast(0), fast_kn(0.0), fast_damp(0.0),
+    fast_kt(0.0), fast_mu(0.0)
 {
   if (narg < 5) utils::missing_cmd_args(FLERR, "fix wall/cell", error);
   if (!atom->omega_flag) error->all(FLERR, "Fix wall/cell requires atom attribute omega");
@@ -225,6 +230,80 @@ void FixWallCell::init()
     model->sub_models[i]->history_index = next_index;
     next_index += model->sub_models[i]->size_history;
   }
+
+  choose_path();
+}
+
+/* ----------------------------------------------------------------------
+   the fast path: the model pair granular/hertz/mindlin accepts (its
+   unsupported()), with mindlin's 3 history values at index 0. Its
+   constants, bitwise as the sub-models hold them for a WALL contact: the
+   normal stiffness and damping prefactor are protected, so they are read
+   through the sub-models' own force functions at unit arguments (k*1*1 and
+   -(damp*sqrt(1*1/1))*(-1), exact), as pair granular/hertz/mindlin does;
+   the Mindlin stiffness as coeffs_to_local() derives it for a wall.
+   HELESHAW_WALL_GENERIC=1 forces the generic path (tests compare the two).
+------------------------------------------------------------------------- */
+
+void FixWallCell::choose_path()
+{
+  fast = 0;
+  fast_refusal.clear();
+  const char *generic = getenv("HELESHAW_WALL_GENERIC");
+  const GranSubMod *rolling = model->sub_models[ROLLING], *twisting = model->sub_models[TWISTING];
+  const GranSubMod *heat = model->sub_models[HEAT];
+  if (generic && strcmp(generic, "0") != 0 && generic[0] != '\0')
+    fast_refusal = "HELESHAW_WALL_GENERIC is set";
+  else if (model->normal_model->name != "hertz/material")
+    fast_refusal = "normal model " + model->normal_model->name;
+  else if (model->damping_model->name != "coeff_restitution")
+    fast_refusal = "damping model " + model->damping_model->name;
+  else if (model->tangential_model->name != "mindlin")
+    fast_refusal = "tangential model " + model->tangential_model->name;
+  else if (model->tangential_model->coeffs[1] != 1.0)
+    fast_refusal = "tangential mindlin xt != 1";
+  else if (rolling && rolling->name != "none")
+    fast_refusal = "rolling model " + rolling->name;
+  else if (twisting && twisting->name != "none")
+    fast_refusal = "twisting model " + twisting->name;
+  else if (heat && heat->name != "none")
+    fast_refusal = "heat model " + heat->name;
+  else if (model->limit_damping)
+    fast_refusal = "limit_damping";
+  else if (model->beyond_contact || size_history != 3 || model->tangential_model->history_index != 0)
+    fast_refusal = "unexpected history layout";
+  if (!fast_refusal.empty()) return;
+
+  model->contact_radius = 1.0;
+  model->delta = 1.0;
+  fast_kn = model->normal_model->calculate_forces();
+  model->meff = 1.0;
+  model->Fnormal = 1.0;
+  model->vnnr = -1.0;
+  fast_damp = model->damping_model->calculate_forces();
+  if (fast_damp != model->damping_model->get_damp_prefactor())
+    error->all(FLERR, "Fix wall/cell: damping prefactor probe disagrees");
+  // GranSubModTangentialMindlin::coeffs_to_local() with mix_stiffnessG_wall()
+  fast_kt = model->tangential_model->coeffs[0];
+  if (fast_kt == -1) {
+    const double Emod = model->normal_model->get_emod();
+    const double poiss = model->normal_model->get_poiss();
+    const double factor = 4.0 * (2 - poiss) * (1 + poiss);
+    fast_kt = 8.0 * (Emod / factor);
+  }
+  fast_mu = model->tangential_model->coeffs[2];
+  fast = 1;
+}
+
+/* ----------------------------------------------------------------------
+   extract("fast", dim 0): 1 if post_force takes the fast path
+------------------------------------------------------------------------- */
+
+void *FixWallCell::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, "fast") == 0) return &fast;
+  return nullptr;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -275,6 +354,11 @@ void FixWallCell::post_force(int /*vflag*/)
     }
     for (int i = 0; i < atom->nlocal; i++)
       mass_rigid[i] = (body[i] >= 0) ? mass_body[body[i]] : 0.0;
+  }
+
+  if (fast) {
+    post_force_fast();
+    return;
   }
 
   // the wall is at rest and flat
@@ -329,6 +413,164 @@ void FixWallCell::post_force(int /*vflag*/)
         c[1] = forces[0];
         c[2] = forces[1];
         c[3] = forces[2];
+      }
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   post_force() for the fast path's model: GranularModel::check_contact()
+   and calculate_forces() for a WALL contact (dx along the plane normal,
+   radj 0 so Reff = radi, wall velocity and spin 0) with hertz/material,
+   coeff_restitution (Tsuji form) and mindlin (xt = 1) inlined, statement
+   by statement in the stock order (comments name the stock code), so
+   forces, torques and history are bitwise those of the generic path
+   (tests/test_wall_cell.cpp, FastPath*). Scalar; the saving is the
+   virtual sub-model calls and the model object's loads and stores.
+------------------------------------------------------------------------- */
+
+// the frame-update threshold of gran_sub_mod_tangential.cpp
+static constexpr double MINDLIN_EPSILON = 1e-10;
+
+void FixWallCell::post_force_fast()
+{
+  const bool history_update = update->setupflag == 0;
+  const double dt = model->dt;
+  const double kn = fast_kn, dampc = fast_damp, kt = fast_kt, mu = fast_mu;
+
+  double **x = atom->x, **v = atom->v, **f = atom->f;
+  double **omega = atom->omega, **torque = atom->torque;
+  double *radius = atom->radius, *rmass = atom->rmass;
+  int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const double *rigid = fix_rigid ? mass_rigid : nullptr;
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double radi = radius[i];
+    const double *xi = x[i];
+    for (int p = 0; p < nplanes; p++) {
+      const int dim = pdim[p];
+      const double d = xi[dim] - ppos[p];
+      const int bit = 1 << p;
+      // |d| >= r: d*d >= r*r in floating point too, so not touching
+      if (std::fabs(d) >= radi) {
+        if (touching[i] & bit) release(i, p);
+        continue;
+      }
+
+      // check_contact(), WALL: rsq = lensq3(dx) with dx = d along the
+      // normal (0*0 + d*d is d*d), radsum = radi, Reff = radi (radj 0)
+      double dx[3] = {0.0, 0.0, 0.0};
+      dx[dim] = d;
+      const double rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+      const double radsum = radi;
+      if (!(rsq < radsum * radsum)) {
+        if (touching[i] & bit) release(i, p);
+        continue;
+      }
+      touching[i] |= bit;
+
+      double meff = rmass[i];
+      if (rigid && rigid[i] > 0.0) meff = rigid[i];
+      double *h = &history[i][3 * p];
+      const double *vi = v[i], *wi = omega[i];
+
+      // calculate_forces(): geometry
+      const double r = sqrt(rsq);
+      const double rinv = 1.0 / r;
+      const double delta = radsum - r;
+      const double dR = delta * radi;
+      const double nx0 = rinv * dx[0], nx1 = rinv * dx[1], nx2 = rinv * dx[2];
+
+      // vr = vi - vj, vj = 0: vi exactly
+      const double vr0 = vi[0], vr1 = vi[1], vr2 = vi[2];
+      const double vnnr = vr0 * nx0 + vr1 * nx1 + vr2 * nx2;
+      const double vt0 = vr0 - vnnr * nx0, vt1 = vr1 - vnnr * nx1, vt2 = vr2 - vnnr * nx2;
+
+      // wr = radi omegai + radj omegaj, radj omegaj = 0.0*0.0 = +0.0 (kept:
+      // it turns a -0.0 product into +0.0, as the stock sum does)
+      const double wr0 = radi * wi[0] + 0.0, wr1 = radi * wi[1] + 0.0, wr2 = radi * wi[2] + 0.0;
+      const double vtr0 = vt0 - (wr1 * nx2 - wr2 * nx1);
+      const double vtr1 = vt1 - (wr2 * nx0 - wr0 * nx2);
+      const double vtr2 = vt2 - (wr0 * nx1 - wr1 * nx0);
+
+      // hertz/material: contact_radius = sqrt(dR), Fnormal = k a delta
+      const double a = sqrt(dR);
+      const double Fnormal = kn * a * delta;
+
+      // coeff_restitution (GranSubModDampingTsuji::calculate_forces)
+      double sqrt1;
+      if (delta > 0.0) {
+        const double s = meff * Fnormal / delta;
+        sqrt1 = (0.0 > s) ? 0.0 : s;    // MAX(0.0, s)
+      } else
+        sqrt1 = 0.0;
+      const double damp = dampc * sqrt(sqrt1);    // damp_prefactor; mindlin's damp: xt = 1
+      const double Fdamp = -damp * vnnr;
+      const double Fntot = Fnormal + Fdamp;
+
+      // mindlin: Fscrit = Fncrit mu, Fncrit = |Fntot| (set_fncrit)
+      const double Fscrit = std::fabs(Fntot) * mu;
+      const double k_scaled = kt * a;
+      if (history_update) {
+        const double rsht = h[0] * nx0 + h[1] * nx1 + h[2] * nx2;
+        if ((std::fabs(rsht) * k_scaled) > (MINDLIN_EPSILON * Fscrit)) {
+          const double shrmag = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+          h[0] = h[0] - rsht * nx0;
+          h[1] = h[1] - rsht * nx1;
+          h[2] = h[2] - rsht * nx2;
+          const double prjmag = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+          const double scale = (prjmag > 0) ? shrmag / prjmag : 0;
+          h[0] *= scale;
+          h[1] *= scale;
+          h[2] *= scale;
+        }
+        h[0] = h[0] + dt * vtr0;
+        h[1] = h[1] + dt * vtr1;
+        h[2] = h[2] + dt * vtr2;
+      }
+
+      // fs = -damp vtr - k_scaled history
+      double fs0 = -damp * vtr0 - k_scaled * h[0];
+      double fs1 = -damp * vtr1 - k_scaled * h[1];
+      double fs2 = -damp * vtr2 - k_scaled * h[2];
+
+      const double magfs = sqrt(fs0 * fs0 + fs1 * fs1 + fs2 * fs2);
+      if (magfs > Fscrit) {
+        const double shrmag = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+        if (shrmag != 0.0) {
+          const double magfs_inv = 1.0 / magfs;
+          const double ratio = Fscrit * magfs_inv;
+          const double kinv = -1.0 / k_scaled;
+          h[0] = (ratio * fs0 + damp * vtr0) * kinv;
+          h[1] = (ratio * fs1 + damp * vtr1) * kinv;
+          h[2] = (ratio * fs2 + damp * vtr2) * kinv;
+          fs0 *= ratio;
+          fs1 *= ratio;
+          fs2 *= ratio;
+        } else {
+          fs0 = fs1 = fs2 = 0.0;
+        }
+      }
+
+      // forces = Fntot n + fs; torquesi = radi * (-1 * (n x fs))
+      const double F0 = Fntot * nx0 + fs0, F1 = Fntot * nx1 + fs1, F2 = Fntot * nx2 + fs2;
+      const double T0 = -(nx1 * fs2 - nx2 * fs1) * radi;
+      const double T1 = -(nx2 * fs0 - nx0 * fs2) * radi;
+      const double T2 = -(nx0 * fs1 - nx1 * fs0) * radi;
+      f[i][0] += F0;
+      f[i][1] += F1;
+      f[i][2] += F2;
+      torque[i][0] += T0;
+      torque[i][1] += T1;
+      torque[i][2] += T2;
+      if (peratom_flag) {
+        double *c = &array_atom[i][NCOL * pslot[p]];
+        c[0] = 1.0;
+        c[1] = F0;
+        c[2] = F1;
+        c[3] = F2;
       }
     }
   }

@@ -11,6 +11,8 @@
 
 #include "fix.h"
 
+#include <string>
+
 namespace LAMMPS_NS {
 
 namespace Granular_NS {
@@ -42,6 +44,7 @@ class FixWallCell : public Fix {
   int size_restart(int) override;
   int maxsize_restart() override;
   void reset_dt() override;
+  void *extract(const char *, int &) override;
 
   // is plane (dim, side) defined, and where; for compute intruder/wall
   bool has_plane(int dim, int side) const { return slot_plane[2 * dim + side] >= 0; }
@@ -65,6 +68,17 @@ class FixWallCell : public Fix {
   class Fix *fix_rigid;    // rigid body fix, if any: contacts use the body's mass
   double *mass_rigid;      // body mass of owned atoms (0: not in a body)
   int nmax;                // allocated size of mass_rigid
+
+  // fast path: the decks' model (hertz/material + coeff_restitution +
+  // mindlin xt = 1, nothing else) inlined; see post_force_fast()
+  int fast;                  // 1: post_force() runs post_force_fast()
+  double fast_kn;            // hertz/material wall stiffness (4/3 E*)
+  double fast_damp;          // coeff_restitution prefactor
+  double fast_kt;            // mindlin wall stiffness
+  double fast_mu;            // mindlin friction coefficient
+  std::string fast_refusal;  // why the fast path is not taken ("" if it is)
+  void choose_path();
+  void post_force_fast();
 
   void release(int, int);
 };
