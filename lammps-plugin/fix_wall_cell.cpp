@@ -72,7 +72,7 @@ static int plane_keyword(const char *s)
 
 FixWallCell::FixWallCell(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), model(nullptr), history(nullptr), touching(nullptr),
-    fix_rigid(nullptr), mass_rigid(nullptr), nmax(0), fast(0), fast_kn(0.0), fast_damp(0.0),
+    fix_rigid(nullptr), mass_rigid(nullptr), nmax(0), fast(0), force_generic(0), fast_kn(0.0), fast_damp(0.0),
     fast_kt(0.0), fast_mu(0.0)
 {
   if (narg < 5) utils::missing_cmd_args(FLERR, "fix wall/cell", error);
@@ -86,6 +86,10 @@ FixWallCell::FixWallCell(LAMMPS *lmp, int narg, char **arg) :
                arg[3]);
 
   create_attribute = 1;
+
+  // HELESHAW_WALL_GENERIC=1 (anything but empty or 0): always the generic path
+  const char *generic = getenv("HELESHAW_WALL_GENERIC");
+  force_generic = (generic && generic[0] != '\0' && strcmp(generic, "0") != 0) ? 1 : 0;
 
   // the model, parsed as fix wall/gran granular does
   model = new GranularModel(lmp);
@@ -242,18 +246,18 @@ void FixWallCell::init()
    through the sub-models' own force functions at unit arguments (k*1*1 and
    -(damp*sqrt(1*1/1))*(-1), exact), as pair granular/hertz/mindlin does;
    the Mindlin stiffness as coeffs_to_local() derives it for a wall.
-   HELESHAW_WALL_GENERIC=1 forces the generic path (tests compare the two).
+   HELESHAW_WALL_GENERIC=1 when the fix is defined forces the generic path
+   (tests compare the two).
 ------------------------------------------------------------------------- */
 
 void FixWallCell::choose_path()
 {
   fast = 0;
   fast_refusal.clear();
-  const char *generic = getenv("HELESHAW_WALL_GENERIC");
   const GranSubMod *rolling = model->sub_models[ROLLING], *twisting = model->sub_models[TWISTING];
   const GranSubMod *heat = model->sub_models[HEAT];
-  if (generic && strcmp(generic, "0") != 0 && generic[0] != '\0')
-    fast_refusal = "HELESHAW_WALL_GENERIC is set";
+  if (force_generic)
+    fast_refusal = "HELESHAW_WALL_GENERIC was set when the fix was defined";
   else if (model->normal_model->name != "hertz/material")
     fast_refusal = "normal model " + model->normal_model->name;
   else if (model->damping_model->name != "coeff_restitution")

@@ -72,6 +72,7 @@ class FixWallCell : public Fix {
   // fast path: the decks' model (hertz/material + coeff_restitution +
   // mindlin xt = 1, nothing else) inlined; see post_force_fast()
   int fast;                  // 1: post_force() runs post_force_fast()
+  int force_generic;         // HELESHAW_WALL_GENERIC set when the fix was defined
   double fast_kn;            // hertz/material wall stiffness (4/3 E*)
   double fast_damp;          // coeff_restitution prefactor
   double fast_kt;            // mindlin wall stiffness

@@ -42,7 +42,7 @@ set_tests_properties(mpi2.parallel_equals_serial PROPERTIES ENVIRONMENT "${MPI_T
 # cut while in contact, so history moves with pack_exchange), and its restart
 add_test(NAME mpi2.wall_cell
   COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
-          $<TARGET_FILE:test_wall_cell> --gtest_filter=*SameAsStock*:*RestartContinues*:*IntruderWallReads*
+          $<TARGET_FILE:test_wall_cell> --gtest_filter=*SameAsStock*:*SameAsGeneric*:*RestartContinues*:*IntruderWallReads*
           ${MPIEXEC_POSTFLAGS})
 set_tests_properties(mpi2.wall_cell PROPERTIES ENVIRONMENT "${MPI_TEST_ENV}" PROCESSORS 2 TIMEOUT 300)
 

@@ -13,6 +13,7 @@
 #include "fix.h"
 
 #include <cmath>
+#include <cstdlib>
 
 namespace {
 
@@ -183,6 +184,11 @@ TEST_P(WallCellModels, SameAsStockWallGran)
   walls(true, model);
   motion();
 
+  // the decks' model takes the inlined fast path, the others the generic one
+  int dim = -1;
+  auto fast = static_cast<int *>(lmp->modify->get_fix_by_id("cell")->extract("fast", dim));
+  ASSERT_NE(fast, nullptr);
+
   const int n = static_cast<int>(lammps_get_natoms(lmp));
   std::vector<double> prev(n * 6, 0.0);
   int entries = 0, reentries = 0, multi = 0, triple = 0, sliding = 0, body_contacts = 0, beyond = 0;
@@ -196,6 +202,7 @@ TEST_P(WallCellModels, SameAsStockWallGran)
     const std::string run = chunk == 0 ? "run 0 post no" : "run 20 post no";
     stock->input->one(run);
     cmd(run);
+    if (chunk == 0) EXPECT_EQ(*fast, imodel == 0 ? 1 : 0) << "model " << imodel;    // chosen in init()
     const std::string when = "model " + num(GetParam()) + " step " + num(20 * chunk);
     expect_bitwise_equal(state(), [&] {
       std::swap(stock, lmp);
@@ -251,6 +258,99 @@ TEST_P(WallCellModels, SameAsStockWallGran)
   if (imodel == 3) EXPECT_GT(beyond, 0);    // JKR: contacts followed past r
   else EXPECT_EQ(beyond, 0);
 }
+
+// the fast path (the decks' model inlined) against the generic GranularModel
+// path of the same fix (HELESHAW_WALL_GENERIC=1 when it is defined): soft and
+// stiff grains, little and much friction, kt derived or given; the scene as
+// above (corners, sliding, the rigid clump). Bitwise at every check.
+struct FastCase {
+  const char *name;
+  double E, mu;
+  const char *kt;
+  double dt;
+};
+const FastCase FAST_CASES[] = {
+    {"E5e6_mu0_05", 5e6, 0.05, "NULL", DT},
+    {"E5e6_mu0_9", 5e6, 0.9, "NULL", DT},
+    {"E5e9_mu0_05", 5e9, 0.05, "NULL", 2e-7},
+    {"E5e9_mu0_9", 5e9, 0.9, "NULL", 2e-7},
+    {"E5e6_mu0_3_kt3e6", 5e6, 0.3, "3e6", DT},
+};
+
+class WallCellFastPath : public WallCellTest, public ::testing::WithParamInterface<int> {};
+
+TEST_P(WallCellFastPath, SameAsGenericPath)
+{
+  const FastCase &fc = FAST_CASES[GetParam()];
+  const std::string model = "hertz/material " + num(fc.E) + " 0.1 0.2857 tangential mindlin " +
+                            fc.kt + " 1.0 " + num(fc.mu) + " damping coeff_restitution";
+  auto generic = make_second(MPI_COMM_WORLD);
+  std::swap(generic, lmp);
+  scene(model);
+  setenv("HELESHAW_WALL_GENERIC", "1", 1);
+  walls(true, model);
+  unsetenv("HELESHAW_WALL_GENERIC");
+  motion();
+  cmd("timestep " + num(fc.dt));
+  std::swap(generic, lmp);
+  scene(model);
+  walls(true, model);
+  motion();
+  cmd("timestep " + num(fc.dt));
+
+  int dim = -1;
+  auto flag = [&](LAMMPS_NS::LAMMPS *l) {
+    return *static_cast<int *>(l->modify->get_fix_by_id("cell")->extract("fast", dim));
+  };
+  const int n = static_cast<int>(lammps_get_natoms(lmp));
+  int contacts = 0, capped = 0, sticking = 0;
+  for (int chunk = 0; chunk <= 100; chunk++) {
+    const std::string run = chunk == 0 ? "run 0 post no" : "run 20 post no";
+    generic->input->one(run);
+    cmd(run);
+    if (chunk == 0) {
+      ASSERT_EQ(flag(lmp), 1) << "the fast path is not taken";
+      ASSERT_EQ(flag(generic), 0) << "HELESHAW_WALL_GENERIC=1 did not force the generic path";
+    }
+    const std::string when = std::string(fc.name) + " step " + num(20 * chunk);
+    expect_bitwise_equal(state(), [&] {
+      std::swap(generic, lmp);
+      auto s = state();
+      std::swap(generic, lmp);
+      return s;
+    }(), when);
+    const auto sf = slots(lmp, true);
+    std::swap(generic, lmp);
+    const auto sg = slots(lmp, true);
+    std::swap(generic, lmp);
+    for (size_t k = 0; k < sf.size(); k++) ASSERT_EQ(sf[k], sg[k]) << when << " column " << k;
+    // contacts at the Coulomb cap (|ft| = mu |fn|) and below it
+    for (int i = 0; i < n; i++)
+      for (int s = 0; s < 6; s++) {
+        const double *c = &sf[i * 24 + 4 * s];
+        if (c[0] == 0.0) continue;
+        contacts++;
+        const int d = s / 2;
+        const double ft = std::hypot(c[1 + (d + 1) % 3], c[1 + (d + 2) % 3]);
+        if (std::fabs(ft - fc.mu * std::fabs(c[1 + d])) <= 1e-6 * ft) capped++;
+        else if (ft > 0.0) sticking++;
+      }
+  }
+  delete generic;
+  if (lmp->comm->me == 0)
+    printf("[ counts   ] %s: contacts %d at the Coulomb cap %d below it %d\n", fc.name, contacts,
+           capped, sticking);
+  EXPECT_GT(contacts, 100);
+  EXPECT_GT(capped, 10);    // sliding: the cap branch of mindlin
+  EXPECT_GT(sticking, 5);    // and sticking: the history kept
+}
+
+std::string fast_name(const ::testing::TestParamInfo<int> &info)
+{
+  return FAST_CASES[info.param].name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, WallCellFastPath, ::testing::Values(0, 1, 2, 3, 4), fast_name);
 
 std::string model_name(const ::testing::TestParamInfo<int> &info)
 {
