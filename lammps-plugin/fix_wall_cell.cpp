@@ -448,32 +448,45 @@ void FixWallCell::post_force_fast()
   int *mask = atom->mask;
   const int nlocal = atom->nlocal;
   const double *rigid = fix_rigid ? mass_rigid : nullptr;
+  const int np = nplanes, peratom = peratom_flag;
+  // the planes in locals: the compiler cannot keep members in registers
+  // across the stores into f, torque and history
+  int pd[NSLOT];
+  double pp[NSLOT];
+  for (int p = 0; p < np; p++) {
+    pd[p] = pdim[p];
+    pp[p] = ppos[p];
+  }
 
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double radi = radius[i];
     const double *xi = x[i];
-    for (int p = 0; p < nplanes; p++) {
-      const int dim = pdim[p];
-      const double d = xi[dim] - ppos[p];
+    const int touched = touching[i];
+    int now = touched;
+    for (int p = 0; p < np; p++) {
+      const int dim = pd[p];
+      const double d = xi[dim] - pp[p];
       const int bit = 1 << p;
-      // |d| >= r: d*d >= r*r in floating point too, so not touching
-      if (std::fabs(d) >= radi) {
-        if (touching[i] & bit) release(i, p);
-        continue;
-      }
 
       // check_contact(), WALL: rsq = lensq3(dx) with dx = d along the
-      // normal (0*0 + d*d is d*d), radsum = radi, Reff = radi (radj 0)
-      double dx[3] = {0.0, 0.0, 0.0};
-      dx[dim] = d;
-      const double rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+      // normal, i.e. d*d plus two +0.0 (exact: d*d is never -0.0),
+      // radsum = radi, Reff = radi (radj 0); touch() is rsq < radsum^2
+      const double rsq = d * d;
       const double radsum = radi;
       if (!(rsq < radsum * radsum)) {
-        if (touching[i] & bit) release(i, p);
+        if (now & bit) {    // release(): zero what fix wall/gran would have
+          now &= ~bit;
+          double *h = &history[i][3 * p];
+          h[0] = h[1] = h[2] = 0.0;
+          if (peratom)
+            for (int c = 0; c < NCOL; c++) array_atom[i][NCOL * pslot[p] + c] = 0.0;
+        }
         continue;
       }
-      touching[i] |= bit;
+      now |= bit;
+      double dx[3] = {0.0, 0.0, 0.0};
+      dx[dim] = d;
 
       double meff = rmass[i];
       if (rigid && rigid[i] > 0.0) meff = rigid[i];
@@ -569,7 +582,7 @@ void FixWallCell::post_force_fast()
       torque[i][0] += T0;
       torque[i][1] += T1;
       torque[i][2] += T2;
-      if (peratom_flag) {
+      if (peratom) {
         double *c = &array_atom[i][NCOL * pslot[p]];
         c[0] = 1.0;
         c[1] = F0;
@@ -577,6 +590,7 @@ void FixWallCell::post_force_fast()
         c[3] = F2;
       }
     }
+    if (now != touched) touching[i] = now;
   }
 }
 
