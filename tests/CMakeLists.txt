@@ -117,3 +117,19 @@ add_test(NAME setup.wrong_checksum_is_refused
           -P ${PROJECT_SOURCE_DIR}/cmake/check-tarball.cmake)
 set_tests_properties(setup.wrong_checksum_is_refused PROPERTIES
   PASS_REGULAR_EXPRESSION "LAMMPS tarball checksum mismatch.*expected sha256 3671165b")
+
+# The timestep override: a number replaces the rule (and a step past the
+# stability bound is warned about, by how much); a negative one is refused.
+# The tiny pour runs 2e-5 s only (a few steps), then stops unsettled.
+add_test(NAME deck.dt_user_overrides_the_rule
+  COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.pour -var scale tiny -var dt_user 3e-6
+          -var maxtime 2e-5 -var out ${DECK_OUT}/dt_user -log none
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
+set_tests_properties(deck.dt_user_overrides_the_rule PROPERTIES
+  PASS_REGULAR_EXPRESSION "chosen 3.000e-06 s.*WARNING: timestep 3.000e-06 s is 1.64 times the stability bound")
+add_test(NAME deck.dt_user_negative_is_refused
+  COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.pour -var scale tiny -var dt_user -1e-6
+          -var out ${DECK_OUT}/dt_user -log none
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
+set_tests_properties(deck.dt_user_negative_is_refused PROPERTIES
+  PASS_REGULAR_EXPRESSION "ERROR: dt_user = -1e-6: give a timestep > 0 s, or 0 for the rule")
