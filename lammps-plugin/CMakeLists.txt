@@ -7,6 +7,7 @@ add_library(heleshawplugin MODULE
   fix_wall_cell.cpp
   compute_intruder_wall.cpp
   pair_granular_hertz_mindlin.cpp
+  rigid_body_masses.cpp
   sphere_bins.cpp)
 # GRANULAR/: GranularModel (fix wall/cell shares fix wall/gran's contact model) and
 # PairGranular (pair granular/hertz/mindlin derives from it)

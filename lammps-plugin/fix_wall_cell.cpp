@@ -37,6 +37,8 @@
 
 #include "fix_wall_cell.h"
 
+#include "rigid_body_masses.h"
+
 #include "atom.h"
 #include "domain.h"
 #include "error.h"
@@ -347,18 +349,8 @@ void FixWallCell::post_force(int /*vflag*/)
   model->calculate_svector = 0;
 
   // after reneighboring: body masses of owned atoms (as fix wall/gran)
-  if (neighbor->ago == 0 && fix_rigid) {
-    int tmp;
-    int *body = (int *) fix_rigid->extract("body", tmp);
-    auto mass_body = (double *) fix_rigid->extract("masstotal", tmp);
-    if (atom->nmax > nmax) {
-      memory->destroy(mass_rigid);
-      nmax = atom->nmax;
-      memory->create(mass_rigid, nmax, "wall/cell:mass_rigid");
-    }
-    for (int i = 0; i < atom->nlocal; i++)
-      mass_rigid[i] = (body[i] >= 0) ? mass_body[body[i]] : 0.0;
-  }
+  if (neighbor->ago == 0 && fix_rigid)
+    rigid_body_masses(lmp, fix_rigid, mass_rigid, nmax, "wall/cell:mass_rigid");
 
   if (fast) {
     post_force_fast();

@@ -34,6 +34,8 @@
 
 #include "pair_granular_hertz_mindlin.h"
 
+#include "rigid_body_masses.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
@@ -217,18 +219,7 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
 
   // rigid body masses of owned and ghost atoms, as pair granular
   if (fix_rigid && neighbor->ago == 0) {
-    int tmp;
-    int *body = (int *) fix_rigid->extract("body", tmp);
-    auto mass_body = (double *) fix_rigid->extract("masstotal", tmp);
-    if (atom->nmax > nmax) {
-      memory->destroy(mass_rigid);
-      nmax = atom->nmax;
-      memory->create(mass_rigid, nmax, "pair:mass_rigid");
-    }
-    const int nlocal = atom->nlocal;
-    for (int i = 0; i < nlocal; i++)
-      if (body[i] >= 0) mass_rigid[i] = mass_body[body[i]];
-      else mass_rigid[i] = 0.0;
+    rigid_body_masses(lmp, fix_rigid, mass_rigid, nmax, "pair:mass_rigid");
     comm->forward_comm(this);
   }
 
