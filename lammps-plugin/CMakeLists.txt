@@ -5,13 +5,16 @@ add_library(heleshawplugin MODULE
   fix_pour_uniform.cpp
   fix_dem_guard.cpp
   fix_wall_cell.cpp
+  fix_rigid_single.cpp
   compute_intruder_wall.cpp
   pair_granular_hertz_mindlin.cpp
   rigid_body_masses.cpp
   sphere_bins.cpp)
 # GRANULAR/: GranularModel (fix wall/cell shares fix wall/gran's contact model) and
 # PairGranular (pair granular/hertz/mindlin derives from it)
-target_include_directories(heleshawplugin PRIVATE ${LAMMPS_HEADER_DIR} ${LAMMPS_HEADER_DIR}/GRANULAR)
+# RIGID/: FixRigid (fix rigid/single derives from it)
+target_include_directories(heleshawplugin PRIVATE ${LAMMPS_HEADER_DIR} ${LAMMPS_HEADER_DIR}/GRANULAR
+  ${LAMMPS_HEADER_DIR}/RIGID)
 target_link_libraries(heleshawplugin PRIVATE LAMMPS::lammps)
 target_compile_options(heleshawplugin PRIVATE -Wall -Wextra)
 set_target_properties(heleshawplugin PROPERTIES PREFIX "" SUFFIX ".so"
@@ -22,7 +25,8 @@ set_target_properties(heleshawplugin PROPERTIES PREFIX "" SUFFIX ".so"
 # (both sides of a select computed): neither changes a result.
 # fix wall/cell's fast path likewise (bitwise equal to GranularModel): no
 # contraction; sqrt inline
-set_source_files_properties(fix_wall_cell.cpp PROPERTIES
+# fix rigid/single likewise (bitwise equal to fix rigid)
+set_source_files_properties(fix_wall_cell.cpp fix_rigid_single.cpp PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
 set_source_files_properties(pair_granular_hertz_mindlin.cpp PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")

@@ -450,10 +450,31 @@ void FixWallCell::post_force_fast()
     pp[p] = ppos[p];
   }
 
-  for (int i = 0; i < nlocal; i++) {
+  // Between neighbor list builds (neigh_modify delay 0 every 1 check yes)
+  // no atom moves more than skin/2, so one further than radius + skin from
+  // every plane at a build cannot touch one before the next: after each
+  // build, all atoms are visited (contacts ended are released then) and
+  // those within reach are listed; the steps in between visit the list only.
+  // With other neighbor settings every atom is visited every step.
+  const bool full = !near_exact() || neighbor->ago == 0 || update->setupflag || nlocal != near_nlocal;
+  const double reach = neighbor->skin;
+  if (full) {
+    near.clear();
+    near_nlocal = nlocal;
+  }
+  const int nvisit = full ? nlocal : static_cast<int>(near.size());
+
+  for (int k = 0; k < nvisit; k++) {
+    const int i = full ? k : near[k];
     if (!(mask[i] & groupbit)) continue;
     const double radi = radius[i];
     const double *xi = x[i];
+    if (full)
+      for (int p = 0; p < np; p++)
+        if (std::fabs(xi[pd[p]] - pp[p]) < radi + reach) {
+          near.push_back(i);
+          break;
+        }
     const int touched = touching[i];
     int now = touched;
     for (int p = 0; p < np; p++) {
@@ -584,6 +605,16 @@ void FixWallCell::post_force_fast()
     }
     if (now != touched) touching[i] = now;
   }
+}
+
+/* ----------------------------------------------------------------------
+   neighbor settings under which no atom moves more than skin/2 between
+   list builds (post_force_fast's list of atoms near a plane relies on it)
+------------------------------------------------------------------------- */
+
+bool FixWallCell::near_exact() const
+{
+  return neighbor->every == 1 && neighbor->delay == 0 && neighbor->dist_check && neighbor->skin > 0.0;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -12,6 +12,7 @@
 #include "fix.h"
 
 #include <string>
+#include <vector>
 
 namespace LAMMPS_NS {
 
@@ -80,6 +81,12 @@ class FixWallCell : public Fix {
   std::string fast_refusal;  // why the fast path is not taken ("" if it is)
   void choose_path();
   void post_force_fast();
+
+  // the fast path's atoms within radius + skin of a plane at the last
+  // neighbor list build (post_force_fast)
+  std::vector<int> near;
+  int near_nlocal = -1;
+  bool near_exact() const;
 
   void release(int, int);
 };

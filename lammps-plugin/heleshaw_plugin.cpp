@@ -10,6 +10,7 @@
 #include "compute_intruder_wall.h"
 #include "fix_dem_guard.h"
 #include "fix_pour_uniform.h"
+#include "fix_rigid_single.h"
 #include "fix_wall_cell.h"
 #include "pair_granular_hertz_mindlin.h"
 
@@ -28,6 +29,11 @@ static Fix *dem_guard_creator(LAMMPS *lmp, int argc, char **argv)
 static Fix *wall_cell_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixWallCell(lmp, argc, argv);
+}
+
+static Fix *rigid_single_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixRigidSingle(lmp, argc, argv);
 }
 
 static Pair *granular_hertz_mindlin_creator(LAMMPS *lmp)
@@ -63,6 +69,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "wall/cell";
   plugin.info = "the flat granular walls of a box-shaped cell in one pass (= fix wall/gran granular)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &wall_cell_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "rigid/single";
+  plugin.info = "fix rigid single (one body) with its per-atom loops specialised, bitwise equal, faster";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &rigid_single_creator;
   (*register_plugin)(&plugin, lmp);
 
   plugin.style = "compute";

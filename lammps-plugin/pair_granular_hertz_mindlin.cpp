@@ -248,13 +248,16 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
+    // no neighbours (most of a rigid body's atoms, their pairs excluded):
+    // nothing to do, and nothing to load
+    const int jnum = numneigh[i];
+    if (jnum == 0) continue;
     const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
     const double radi = radius[i];
     const Contact *crow = contact + type[i] * nc;
     int *touch = firsttouch[i];
     double *allhistory = firsthistory[i];
     const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
 
     // Pass 1: which neighbours touch (about half in a dense bed), listed
     // without a branch: one on it would be mispredicted often.

@@ -25,6 +25,7 @@ heleshaw_gtest(test_dem_guard)
 heleshaw_gtest(test_impacts)
 heleshaw_gtest(test_wall_cell)
 heleshaw_gtest(test_pair_hertz_mindlin)
+heleshaw_gtest(test_rigid_single)
 
 # 2 ranks against 1: one executable under mpirun, a second LAMMPS on MPI_COMM_SELF
 add_executable(test_parallel test_parallel.cpp mpi_main.cpp)
@@ -45,6 +46,12 @@ add_test(NAME mpi2.wall_cell
           $<TARGET_FILE:test_wall_cell> --gtest_filter=*SameAsStock*:*SameAsGeneric*:*RestartContinues*:*IntruderWallReads*
           ${MPIEXEC_POSTFLAGS})
 set_tests_properties(mpi2.wall_cell PROPERTIES ENVIRONMENT "${MPI_TEST_ENV}" PROCESSORS 2 TIMEOUT 300)
+
+# fix rigid/single against fix rigid single on 2 ranks: the body's atoms on both
+add_test(NAME mpi2.rigid_single
+  COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
+          $<TARGET_FILE:test_rigid_single> --gtest_filter=*SameAs*:*Restart* ${MPIEXEC_POSTFLAGS})
+set_tests_properties(mpi2.rigid_single PROPERTIES ENVIRONMENT "${MPI_TEST_ENV}" PROCESSORS 2 TIMEOUT 300)
 
 # pair granular/hertz/mindlin against pair granular on 2 ranks, newton off
 add_test(NAME mpi2.pair_fast_equals_stock

@@ -11,6 +11,7 @@
 
 #include "comm.h"
 #include "fix.h"
+#include "neighbor.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -359,6 +360,69 @@ std::string model_name(const ::testing::TestParamInfo<int> &info)
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, WallCellModels, ::testing::Values(0, 1, 2, 3, 4), model_name);
+
+// The fast path visits, between neighbor list builds, only the atoms that
+// were within radius + skin of a plane at the last build. Here grains start
+// far from every plane (well beyond radius + skin) and fly at 1 m/s at each
+// of the six, in one run with lists rebuilt every ~50 steps: a contact
+// begins and ends between two builds (it lasts ~40 steps). A grain the list
+// missed would fly through its plane; the run must instead equal the stock
+// walls bit for bit, and every grain must have bounced back.
+TEST_F(WallCellTest, SameAsStockWithContactsBetweenBuilds)
+{
+  const double L = 0.02, V = 1.0;    // a 20 mm cube; grains 1 mm, skin 0.5 mm
+  auto stock = make_second(MPI_COMM_WORLD);
+  for (int pass = 0; pass < 2; pass++) {
+    std::swap(stock, lmp);
+    cmds({"units si", "atom_style sphere", "boundary f f f", "atom_modify map array",
+          "comm_modify vel yes", "newton off", "processors * 1 1",
+          "region box block 0 " + num(L) + " 0 " + num(L) + " 0 " + num(L) + " units box",
+          "create_box 1 box", "neighbor 0.0005 bin", "neigh_modify delay 0 every 1 check yes",
+          "pair_style granular", "pair_coeff * * " + CONTACT});
+    // one grain per plane, 4-6 mm from it, flying at it slightly obliquely
+    const double c = 0.5 * L;
+    const double at[6][3] = {{5e-3, c, c}, {L - 6e-3, c + 2e-3, c}, {c, 4e-3, c - 2e-3},
+                             {c - 3e-3, L - 5e-3, c + 3e-3}, {c + 4e-3, c - 4e-3, 5.5e-3},
+                             {c + 2e-3, c + 4e-3, L - 4.5e-3}};
+    for (const auto &a : at)
+      cmd("create_atoms 1 single " + num(a[0]) + " " + num(a[1]) + " " + num(a[2]) + " units box");
+    cmds({"set type 1 diameter " + num(2 * RG), "set type 1 density 1000", "group grains type 1"});
+    for (int g = 0; g < 6; g++) {
+      double v[3] = {0.1 * V, -0.05 * V, 0.08 * V};
+      v[g / 2] = (g % 2 == 0) ? -V : V;
+      cmd("set atom " + num(g + 1) + " vx " + num(v[0]) + " vy " + num(v[1]) + " vz " + num(v[2]));
+    }
+    if (pass == 1)
+      cmd("fix cell all wall/cell granular " + CONTACT + " xplane 0 " + num(L) + " yplane 0 " + num(L) +
+          " zplane 0 " + num(L) + " contacts");
+    else
+      cmds({"fix wall_left all wall/gran granular " + CONTACT + " xplane 0 NULL contacts",
+            "fix wall_right all wall/gran granular " + CONTACT + " xplane NULL " + num(L) + " contacts",
+            "fix plates all wall/gran granular " + CONTACT + " yplane 0 " + num(L) + " contacts",
+            "fix floor all wall/gran granular " + CONTACT + " zplane 0 " + num(L) + " contacts"});
+    cmds({"fix integrate grains nve/sphere", "timestep " + num(DT), "thermo 0"});
+  }
+  // 2500 steps: 6 mm at 1 m/s and back in part
+  stock->input->one("run 2500");
+  cmd("run 2500");
+  int dim = -1;
+  ASSERT_EQ(*static_cast<int *>(lmp->modify->get_fix_by_id("cell")->extract("fast", dim)), 1);
+  const auto builds = lmp->neighbor->ncalls;    // this run's
+  EXPECT_GE(builds, 20) << "lists rebuilt only " << builds << " times";
+  expect_bitwise_equal(state(), [&] {
+    std::swap(stock, lmp);
+    auto s = state();
+    std::swap(stock, lmp);
+    return s;
+  }(), "after 2500 steps");
+  // every grain bounced: its velocity along its plane's normal reversed
+  const auto v = gather("v", 3);
+  for (int g = 0; g < 6; g++) {
+    const double vn = v[3 * g + g / 2] * ((g % 2 == 0) ? 1.0 : -1.0);
+    EXPECT_GT(vn, 0.0) << "grain " << g + 1 << " did not bounce off its plane";
+  }
+  delete stock;
+}
 
 TEST_F(WallCellTest, RestartContinuesIdentically)
 {

@@ -28,6 +28,9 @@
 #                  fast      -var pair fast (plugin pair granular/hertz/mindlin)
 #                  cellfast  both plugin styles
 #                  cellfast-tuned  both, with TUNED
+#                  plugin    all three plugin styles (cellfast + -var rigid
+#                            fast: fix rigid/single), the decks' defaults
+#                  plugin-tuned  the same with TUNED
 #                  NAME=ARGS a custom variant: ARGS passed to lmp, e.g.
 #                            'skin1=-var skin 1e-3' (words split as a
 #                            shell does: quote a value with spaces)
@@ -116,6 +119,8 @@ for v in "${vlist[@]}"; do
     fast) a=(-var pair fast) ;;
     cellfast) a=(-var walls cell -var pair fast) ;;
     cellfast-tuned) a=(-var walls cell -var pair fast "${TUNED[@]}") ;;
+    plugin) a=(-var walls cell -var pair fast -var rigid fast) ;;
+    plugin-tuned) a=(-var walls cell -var pair fast -var rigid fast "${TUNED[@]}") ;;
     *) echo "bench_liggghts: unknown variant $v" >&2; exit 2 ;;
   esac
   if [[ " ${a[*]} " == *" walls cell "* ]] && ! has_style "wall/cell"; then
@@ -123,6 +128,9 @@ for v in "${vlist[@]}"; do
   fi
   if [[ " ${a[*]} " == *" pair fast "* ]] && ! has_style "granular/hertz/mindlin"; then
     echo "bench_liggghts: variant $v skipped: the project's lmp has no pair granular/hertz/mindlin"; continue
+  fi
+  if [[ " ${a[*]} " == *" rigid fast "* ]] && ! has_style "rigid/single"; then
+    echo "bench_liggghts: variant $v skipped: the project's lmp has no fix rigid/single"; continue
   fi
   vargs[$v]=$(printf '%q ' "${a[@]}")
   vnames+=("$v")
