@@ -20,12 +20,15 @@
    for non-touching neighbours (Reff, zeroing history already zero) and
    for features this model lacks (rolling, twisting, heat, svector).
 
-   The loop over an atom's neighbours runs in four passes: the touching
-   ones are listed without a branch (one on it is mispredicted often),
-   their inputs gathered into lanes (an array per quantity), the contact
-   model computed lane by lane, vectorised and branch-free, and the forces,
-   torques and history scattered in neighbour order, so every sum is added
-   up as in the stock loop.
+   The loop runs in four passes over blocks of atoms: each atom's touching
+   neighbours are listed without a branch (one on it is mispredicted
+   often) and their inputs gathered into lanes (an array per quantity);
+   once a block holds up to BLOCK contacts, the contact model runs lane by
+   lane over all of them, vectorised and branch-free (an atom alone has
+   two or three contacts, too few to fill a vector); then the forces,
+   torques and history are added back atom by atom in neighbour order, so
+   every sum is added up as in the stock loop. Atoms without neighbours
+   (a rigid body's, their pairs excluded) are skipped.
 
    Any other model is refused at pair_coeff with the reason; init checks
    every type pair's model again (a guard: mixing accepted models, or
@@ -63,8 +66,10 @@ using namespace Granular_NS;
 static constexpr double EPSILON = 1e-10;
 
 // the contact model over lanes, two builds (defined after compute())
-static void kernel_avx2(int, PairGranularHertzMindlin::Lanes &, double, const double *, double, bool);
-static void kernel_sse2(int, PairGranularHertzMindlin::Lanes &, double, const double *, double, bool);
+// lanes per block: a block's 33 arrays (68 kB) stay in the L2 cache
+static constexpr int BLOCK = 96;
+static void kernel_avx2(int, PairGranularHertzMindlin::Lanes &, double, bool);
+static void kernel_sse2(int, PairGranularHertzMindlin::Lanes &, double, bool);
 
 /* ---------------------------------------------------------------------- */
 
@@ -225,10 +230,8 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
 
   double **x = atom->x;
   double **v = atom->v;
-  double **f = atom->f;
   int *type = atom->type;
   double **omega = atom->omega;
-  double **torque = atom->torque;
   double *radius = atom->radius;
   double *rmass = atom->rmass;
   int *mask = atom->mask;
@@ -246,12 +249,34 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
   int **firsttouch = fix_history->firstflag;
   double **firsthistory = fix_history->firstvalue;
 
+  // Atoms go in blocks: their touching contacts are gathered into one set
+  // of lanes (an atom has only a few, too few to fill vector registers),
+  // the kernel runs once per block, and the results are added back atom by
+  // atom in list order. Exact: a contact's inputs (positions, velocities,
+  // its own history) are not written by the other contacts' results
+  // (forces, torques, their own histories), so only the order of the sums
+  // into f and torque matters, and that is the stock loop's.
+  if (maxtouched < BLOCK) grow_lanes(BLOCK);
+  pending.clear();
+  int base = 0;
+  Lanes &L = lanes;
+  auto flush = [&]() {
+    kernel(base, L, dt, history_update);
+    for (const Pending &p : pending) scatter(p, newton_pair, nlocal);
+    pending.clear();
+    base = 0;
+  };
+
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     // no neighbours (most of a rigid body's atoms, their pairs excluded):
     // nothing to do, and nothing to load
     const int jnum = numneigh[i];
     if (jnum == 0) continue;
+    if (base + jnum > maxtouched) {
+      flush();
+      if (jnum > maxtouched) grow_lanes(jnum);
+    }
     const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
     const double radi = radius[i];
     const Contact *crow = contact + type[i] * nc;
@@ -261,7 +286,7 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
 
     // Pass 1: which neighbours touch (about half in a dense bed), listed
     // without a branch: one on it would be mispredicted often.
-    if (jnum > maxtouched) grow_lanes(jnum);
+    int *tlist = touched + base;
     int n = 0;
     for (int jj = 0; jj < jnum; jj++) {
       int j = jlist[jj];
@@ -282,94 +307,112 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
         history[0] = history[1] = history[2] = 0.0;
       }
       touch[jj] = now;
-      touched[n] = jj;
+      tlist[n] = jj;
       n += now;
     }
+    if (n == 0) continue;
 
     // Pass 2: gather the touching pairs' inputs into lanes
     double mi = rmass[i];
     if (rigid && rigid[i] > 0.0) mi = rigid[i];
     const double frozen_i = (mask[i] & freeze) ? 1.0 : 0.0;
-    Lanes &L = lanes;
+    const double wi0 = omega[i][0], wi1 = omega[i][1], wi2 = omega[i][2];
     for (int k = 0; k < n; k++) {
-      const int jj = touched[k];
+      const int jj = tlist[k];
       const int j = jlist[jj] & NEIGHMASK;
-      L.dx0[k] = xi0 - x[j][0];
-      L.dx1[k] = xi1 - x[j][1];
-      L.dx2[k] = xi2 - x[j][2];
-      L.radj[k] = radius[j];
+      const int l = base + k;
+      L.dx0[l] = xi0 - x[j][0];
+      L.dx1[l] = xi1 - x[j][1];
+      L.dx2[l] = xi2 - x[j][2];
+      L.radi[l] = radi;
+      L.radj[l] = radius[j];
       double mj = rmass[j];
       if (rigid && rigid[j] > 0.0) mj = rigid[j];
-      L.mi[k] = mi;
-      L.mj[k] = mj;
-      L.fi[k] = frozen_i;
-      L.fj[k] = (mask[j] & freeze) ? 1.0 : 0.0;
+      L.mi[l] = mi;
+      L.mj[l] = mj;
+      L.fi[l] = frozen_i;
+      L.fj[l] = (mask[j] & freeze) ? 1.0 : 0.0;
       const Contact &c = crow[type[j]];
-      L.kn[k] = c.kn;
-      L.damp[k] = c.damp;
-      L.kt[k] = c.kt;
-      L.mu[k] = c.mu;
-      L.vr0[k] = v[i][0] - v[j][0];
-      L.vr1[k] = v[i][1] - v[j][1];
-      L.vr2[k] = v[i][2] - v[j][2];
-      L.wj0[k] = omega[j][0];
-      L.wj1[k] = omega[j][1];
-      L.wj2[k] = omega[j][2];
+      L.kn[l] = c.kn;
+      L.damp[l] = c.damp;
+      L.kt[l] = c.kt;
+      L.mu[l] = c.mu;
+      L.vr0[l] = v[i][0] - v[j][0];
+      L.vr1[l] = v[i][1] - v[j][1];
+      L.vr2[l] = v[i][2] - v[j][2];
+      L.wi0[l] = wi0;
+      L.wi1[l] = wi1;
+      L.wi2[l] = wi2;
+      L.wj0[l] = omega[j][0];
+      L.wj1[l] = omega[j][1];
+      L.wj2[l] = omega[j][2];
       const double *history = &allhistory[3 * jj];
-      L.h0[k] = history[0];
-      L.h1[k] = history[1];
-      L.h2[k] = history[2];
+      L.h0[l] = history[0];
+      L.h1[l] = history[1];
+      L.h2[l] = history[2];
+    }
+    pending.push_back({i, base, n, jlist, allhistory});
+    base += n;
+  }
+  // Pass 3 (the contact model, vectorised) and 4 (sums) for the last block
+  flush();
+}
+
+/* ----------------------------------------------------------------------
+   Pass 4 for one atom of a block: its contacts' histories back, and the
+   forces and torques added in neighbour order, as the stock loop adds them
+------------------------------------------------------------------------- */
+
+void PairGranularHertzMindlin::scatter(const Pending &p, int newton_pair, int nlocal)
+{
+  double **f = atom->f;
+  double **torque = atom->torque;
+  double *special_lj = force->special_lj;
+  const Lanes &L = lanes;
+  const int i = p.i;
+  for (int k = p.start; k < p.start + p.n; k++) {
+    const int jj = touched[k];
+    int j = p.jlist[jj];
+    const double factor_lj = special_lj[sbmask(j)];
+    j &= NEIGHMASK;
+    double *history = &p.allhistory[3 * jj];
+    history[0] = L.h0[k];
+    history[1] = L.h1[k];
+    history[2] = L.h2[k];
+
+    double fx = L.f0[k], fy = L.f1[k], fz = L.f2[k];
+    const double t0 = L.t0[k], t1 = L.t1[k], t2 = L.t2[k];
+    const double di = L.di[k], dj = L.dj[k];
+    double ti0 = t0 * di, ti1 = t1 * di, ti2 = t2 * di;
+    double tj0 = t0 * dj, tj1 = t1 * dj, tj2 = t2 * dj;
+    if (factor_lj != 1.0) {    // multiplying by 1.0 is exact: skip it
+      fx *= factor_lj;
+      fy *= factor_lj;
+      fz *= factor_lj;
+      ti0 *= factor_lj;
+      ti1 *= factor_lj;
+      ti2 *= factor_lj;
+      tj0 *= factor_lj;
+      tj1 *= factor_lj;
+      tj2 *= factor_lj;
     }
 
-    // Pass 3: the contact model, lane by lane (vectorised)
-    kernel(n, L, radi, omega[i], dt, history_update);
-
-    // Pass 4: sums in neighbour order, as the stock loop adds them
-    for (int k = 0; k < n; k++) {
-      const int jj = touched[k];
-      int j = jlist[jj];
-      const double factor_lj = special_lj[sbmask(j)];
-      j &= NEIGHMASK;
-      double *history = &allhistory[3 * jj];
-      history[0] = L.h0[k];
-      history[1] = L.h1[k];
-      history[2] = L.h2[k];
-
-      double fx = L.f0[k], fy = L.f1[k], fz = L.f2[k];
-      const double t0 = L.t0[k], t1 = L.t1[k], t2 = L.t2[k];
-      const double di = L.di[k], dj = L.dj[k];
-      double ti0 = t0 * di, ti1 = t1 * di, ti2 = t2 * di;
-      double tj0 = t0 * dj, tj1 = t1 * dj, tj2 = t2 * dj;
-      if (factor_lj != 1.0) {    // multiplying by 1.0 is exact: skip it
-        fx *= factor_lj;
-        fy *= factor_lj;
-        fz *= factor_lj;
-        ti0 *= factor_lj;
-        ti1 *= factor_lj;
-        ti2 *= factor_lj;
-        tj0 *= factor_lj;
-        tj1 *= factor_lj;
-        tj2 *= factor_lj;
-      }
-
-      f[i][0] += fx;
-      f[i][1] += fy;
-      f[i][2] += fz;
-      torque[i][0] += ti0;
-      torque[i][1] += ti1;
-      torque[i][2] += ti2;
-      if (newton_pair || j < nlocal) {
-        f[j][0] -= fx;
-        f[j][1] -= fy;
-        f[j][2] -= fz;
-        torque[j][0] += tj0;
-        torque[j][1] += tj1;
-        torque[j][2] += tj2;
-      }
-
-      if (evflag)
-        ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fx, fy, fz, L.dx0[k], L.dx1[k], L.dx2[k]);
+    f[i][0] += fx;
+    f[i][1] += fy;
+    f[i][2] += fz;
+    torque[i][0] += ti0;
+    torque[i][1] += ti1;
+    torque[i][2] += ti2;
+    if (newton_pair || j < nlocal) {
+      f[j][0] -= fx;
+      f[j][1] -= fy;
+      f[j][2] -= fz;
+      torque[j][0] += tj0;
+      torque[j][1] += tj1;
+      torque[j][2] += tj2;
     }
+
+    if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fx, fy, fz, L.dx0[k], L.dx1[k], L.dx2[k]);
   }
 }
 
@@ -387,17 +430,17 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
 ------------------------------------------------------------------------- */
 
 static inline __attribute__((always_inline)) void contact_lanes(int n, PairGranularHertzMindlin::Lanes &L,
-                                                                double radi, const double *wi, double dt,
-                                                                bool history_update)
+                                                                double dt, bool history_update)
 {
   const double update = history_update ? 1.0 : 0.0;    // a bool select would not vectorise
-  const double wi0 = wi[0], wi1 = wi[1], wi2 = wi[2];
   const double *__restrict dx0 = L.dx0, *__restrict dx1 = L.dx1, *__restrict dx2 = L.dx2;
-  const double *__restrict radj_ = L.radj, *__restrict mi_ = L.mi, *__restrict mj_ = L.mj;
+  const double *__restrict radi_ = L.radi, *__restrict radj_ = L.radj;
+  const double *__restrict mi_ = L.mi, *__restrict mj_ = L.mj;
   const double *__restrict fi_ = L.fi, *__restrict fj_ = L.fj;
   const double *__restrict kn = L.kn, *__restrict dampc = L.damp, *__restrict kt = L.kt;
   const double *__restrict mu = L.mu;
   const double *__restrict vr0 = L.vr0, *__restrict vr1 = L.vr1, *__restrict vr2 = L.vr2;
+  const double *__restrict wi0_ = L.wi0, *__restrict wi1_ = L.wi1, *__restrict wi2_ = L.wi2;
   const double *__restrict wj0 = L.wj0, *__restrict wj1 = L.wj1, *__restrict wj2 = L.wj2;
   double *__restrict h0_ = L.h0, *__restrict h1_ = L.h1, *__restrict h2_ = L.h2;
   double *__restrict f0 = L.f0, *__restrict f1 = L.f1, *__restrict f2 = L.f2;
@@ -407,7 +450,8 @@ static inline __attribute__((always_inline)) void contact_lanes(int n, PairGranu
 #pragma GCC ivdep
   for (int k = 0; k < n; k++) {
     // check_contact(): radsum, Reff
-    const double radj = radj_[k];
+    const double radi = radi_[k], radj = radj_[k];
+    const double wi0 = wi0_[k], wi1 = wi1_[k], wi2 = wi2_[k];
     const double rsq = dx0[k] * dx0[k] + dx1[k] * dx1[k] + dx2[k] * dx2[k];
     const double radsum = radi + radj;
     const double Reff = radi * radj / radsum;
@@ -508,16 +552,15 @@ static inline __attribute__((always_inline)) void contact_lanes(int n, PairGranu
   }
 }
 
-__attribute__((target("avx2"))) static void kernel_avx2(int n, PairGranularHertzMindlin::Lanes &L, double radi,
-                                                        const double *wi, double dt, bool history_update)
+__attribute__((target("avx2"))) static void kernel_avx2(int n, PairGranularHertzMindlin::Lanes &L, double dt,
+                                                        bool history_update)
 {
-  contact_lanes(n, L, radi, wi, dt, history_update);
+  contact_lanes(n, L, dt, history_update);
 }
 
-static void kernel_sse2(int n, PairGranularHertzMindlin::Lanes &L, double radi, const double *wi, double dt,
-                        bool history_update)
+static void kernel_sse2(int n, PairGranularHertzMindlin::Lanes &L, double dt, bool history_update)
 {
-  contact_lanes(n, L, radi, wi, dt, history_update);
+  contact_lanes(n, L, dt, history_update);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -529,11 +572,12 @@ void PairGranularHertzMindlin::grow_lanes(int n)
   memory->create(touched, n, "pair:touched");
   memory->destroy(lanes.block);
   memory->create(lanes.block, Lanes::NARRAY * n, "pair:lanes");
-  double **arrays[Lanes::NARRAY] = {&lanes.dx0, &lanes.dx1, &lanes.dx2, &lanes.radj, &lanes.mi,
-                                    &lanes.mj, &lanes.fi, &lanes.fj, &lanes.kn, &lanes.damp,
-                                    &lanes.kt, &lanes.mu, &lanes.vr0, &lanes.vr1, &lanes.vr2,
-                                    &lanes.wj0, &lanes.wj1, &lanes.wj2, &lanes.h0, &lanes.h1,
-                                    &lanes.h2, &lanes.f0, &lanes.f1, &lanes.f2, &lanes.t0,
-                                    &lanes.t1, &lanes.t2, &lanes.di, &lanes.dj};
+  double **arrays[Lanes::NARRAY] = {&lanes.dx0, &lanes.dx1, &lanes.dx2, &lanes.radi, &lanes.radj,
+                                    &lanes.mi,  &lanes.mj,  &lanes.fi,  &lanes.fj,   &lanes.kn,
+                                    &lanes.damp, &lanes.kt, &lanes.mu,  &lanes.vr0,  &lanes.vr1,
+                                    &lanes.vr2, &lanes.wi0, &lanes.wi1, &lanes.wi2,  &lanes.wj0,
+                                    &lanes.wj1, &lanes.wj2, &lanes.h0,  &lanes.h1,   &lanes.h2,
+                                    &lanes.f0,  &lanes.f1,  &lanes.f2,  &lanes.t0,   &lanes.t1,
+                                    &lanes.t2,  &lanes.di,  &lanes.dj};
   for (int a = 0; a < Lanes::NARRAY; a++) *arrays[a] = lanes.block + a * n;
 }

@@ -11,6 +11,7 @@
 #include "pair_granular.h"
 
 #include <string>
+#include <vector>
 
 namespace LAMMPS_NS {
 
@@ -23,14 +24,14 @@ class PairGranularHertzMindlin : public PairGranular {
   void init_style() override;
   double init_one(int, int) override;
 
-  // one atom's touching contacts, an array per quantity (vectorisable)
+  // the touching contacts of a block of atoms, an array per quantity (vectorisable)
   struct Lanes {
-    static constexpr int NARRAY = 29;
+    static constexpr int NARRAY = 33;
     double *block = nullptr;    // all NARRAY arrays, maxtouched each
-    // in: offset, partner radius, masses, frozen flags, constants, relative
-    // velocity, partner's angular velocity; in and out: Mindlin history
-    double *dx0, *dx1, *dx2, *radj, *mi, *mj, *fi, *fj, *kn, *damp, *kt, *mu;
-    double *vr0, *vr1, *vr2, *wj0, *wj1, *wj2, *h0, *h1, *h2;
+    // in: offset, radii, masses, frozen flags, constants, relative velocity,
+    // angular velocities; in and out: Mindlin history
+    double *dx0, *dx1, *dx2, *radi, *radj, *mi, *mj, *fi, *fj, *kn, *damp, *kt, *mu;
+    double *vr0, *vr1, *vr2, *wi0, *wi1, *wi2, *wj0, *wj1, *wj2, *h0, *h1, *h2;
     // out: force on i, -(n x fs), lever arms r - delta/2 of i and j
     double *f0, *f1, *f2, *t0, *t1, *t2, *di, *dj;
   };
@@ -45,14 +46,23 @@ class PairGranularHertzMindlin : public PairGranular {
   };
   Contact *contact;    // (ntypes+1)^2, row major by itype
   int ncontact;        // its allocated ntypes+1
-  int *touched;        // one atom's touching neighbours (indices in its list)
+  int *touched;        // a block's touching neighbours (indices in their atom's list)
   int maxtouched;      // allocated size of touched and of each lane array
+
+  // the atoms of a block: their contacts are lanes start .. start+n-1
+  struct Pending {
+    int i, start, n;
+    const int *jlist;
+    double *allhistory;
+  };
+  std::vector<Pending> pending;
+  void scatter(const Pending &, int newton_pair, int nlocal);
 
   Lanes lanes;
 
   void grow_lanes(int);
   // the contact model over n lanes: an SSE2 or an AVX2 build of one loop
-  void (*kernel)(int n, Lanes &, double radi, const double *wi, double dt, bool history_update);
+  void (*kernel)(int n, Lanes &, double dt, bool history_update);
 
   std::string unsupported(Granular_NS::GranularModel *) const;
   Contact constants_of(Granular_NS::GranularModel *) const;
