@@ -16,6 +16,8 @@
 #include "lammpsplugin.h"
 
 #include <dlfcn.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <gtest/gtest.h>
 #include <mpi.h>
 
@@ -27,6 +29,25 @@
 // Soft grains (E = 5 MPa) so that the tests run in seconds; otherwise the paper's contact.
 const std::string CONTACT =
     "hertz/material 5e6 0.1 0.2857 tangential mindlin NULL 1.0 0.5 damping coeff_restitution";
+
+// A scratch directory of this test process (its rank 0's pid, the same on
+// every rank): ctest runs tests in parallel, and files in a shared directory
+// (the intruder's inertia file, restart files) would be overwritten by
+// another test while this one reads them.
+inline const std::string &scratch()
+{
+  static std::string dir;
+  if (dir.empty()) {
+    int me = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &me);
+    long pid = me == 0 ? static_cast<long>(getpid()) : 0;
+    MPI_Bcast(&pid, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+    dir = ::testing::TempDir() + "heleshaw-test-" + std::to_string(pid) + "/";
+    if (me == 0) mkdir(dir.c_str(), 0755);
+    MPI_Barrier(MPI_COMM_WORLD);
+  }
+  return dir;
+}
 
 // a number at full precision for an input line (std::to_string keeps 6 decimals)
 inline std::string num(double v)

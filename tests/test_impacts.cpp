@@ -83,7 +83,7 @@ class ImpactTest : public LammpsTest {
     cmds({"group grains type 1", "set group grains diameter " + num(2 * RG),
           "set group grains density " + num(RHO), "velocity all set 0 0 0"});
     if (target == Target::Intruder) {
-      const std::string dir = ::testing::TempDir();
+      const std::string dir = scratch();
       cmds({"variable R equal " + num(R), "variable h equal " + num(H), "variable M equal " + num(M),
             "variable a equal 0.001", "variable cx equal " + num(CX), "variable cy equal " + num(CY),
             "variable cz equal " + num(CZ), "variable out string " + dir,

@@ -15,7 +15,7 @@ class BodyTest : public LammpsTest {
  protected:
   void build(double lx = 0.0, double ly = 0.0)
   {
-    const std::string dir = ::testing::TempDir();
+    const std::string dir = scratch();
     cmds({"units si", "atom_style sphere", "boundary f f f", "atom_modify map array",
           "comm_modify vel yes", "region box block 0 0.15 0 0.053 0 0.2 units box",
           "create_box 2 box",

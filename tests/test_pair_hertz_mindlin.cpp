@@ -72,7 +72,7 @@ class PairFastTest : public LammpsTest {
   // grain at E = 5 MPa).
   static void SetUpTestSuite()
   {
-    bed = ::testing::TempDir() + "pairfast_bed.restart";
+    bed = scratch() + "pairfast_bed.restart";
     LAMMPS_NS::LAMMPS *l = make(MPI_COMM_WORLD);
     const std::vector<std::string> lines = {
         "units si", "atom_style sphere", "boundary p f f", "atom_modify map array",
@@ -284,8 +284,8 @@ TEST_F(PairFastTest, SlidingBedHasContactsAtTheCap)
 TEST_F(PairFastTest, RestartContinuesIdentically)
 {
   const Case c{"restart", ROUGH, SOFT, SLIPPY, SOFT, 1.5e-6, 0, true};
-  const std::string file[2] = {::testing::TempDir() + "pairfast_mid_stock.restart",
-                               ::testing::TempDir() + "pairfast_mid_fast.restart"};
+  const std::string file[2] = {scratch() + "pairfast_mid_stock.restart",
+                               scratch() + "pairfast_mid_fast.restart"};
   const std::string style[2] = {"granular", "granular/hertz/mindlin"};
   State end[3];
   for (int k = 0; k < 2; ++k) {

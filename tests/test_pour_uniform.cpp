@@ -218,7 +218,7 @@ TEST_F(PourTest, ThresholdMetBeforeAllGrainsAreInDoesNotStop)
 
 TEST_F(PourTest, RestartContinuesTheSchedule)
 {
-  const std::string file = ::testing::TempDir() + "pour_uniform_restart.bin";
+  const std::string file = scratch() + "pour_uniform_restart.bin";
   cell();
   pour("500", "every 15000 clear no volfrac 0.15");
   cmd("run 30001");
@@ -255,7 +255,7 @@ TEST_F(PourTest, RestartContinuesTheSchedule)
 
 TEST_F(PourTest, RestartWithOtherNIsRefused)
 {
-  const std::string file = ::testing::TempDir() + "pour_uniform_restart2.bin";
+  const std::string file = scratch() + "pour_uniform_restart2.bin";
   cell();
   pour("100", "count 50");
   cmd("run 10");

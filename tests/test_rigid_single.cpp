@@ -174,7 +174,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, RigidSingleVariants, ::testing::ValuesIn(VARIAN
 TEST_F(RigidSingleTest, RestartContinuesIdentically)
 {
   const Variant v{"restart", false, false, false};
-  const std::string file = ::testing::TempDir() + "rigid_single.restart";
+  const std::string file = scratch() + "rigid_single.restart";
   scene(v, "rigid single");
   cmds({"run 1000 post no", "write_restart " + file});
   std::vector<std::vector<double>> after[2];

@@ -427,7 +427,7 @@ TEST_F(WallCellTest, SameAsStockWithContactsBetweenBuilds)
 TEST_F(WallCellTest, RestartContinuesIdentically)
 {
   const std::string model = CONTACT;
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = scratch();
   // the restart in the middle of rolling contacts, whose friction is static
   constexpr int HALF = 200;
   // wall/cell through a restart, and the same with stock walls
@@ -497,7 +497,7 @@ TEST_F(WallCellTest, RestartOfAnotherPlaneSetIsRefused)
   scene(CONTACT, false);
   walls(true, CONTACT);
   motion(false);
-  const std::string file = ::testing::TempDir() + "/wall_cell_planes.restart";
+  const std::string file = scratch() + "/wall_cell_planes.restart";
   cmds({"run 20 post no", "write_restart " + file});
   fresh();
   cmd("read_restart " + file);
