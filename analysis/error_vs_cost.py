@@ -7,7 +7,8 @@ TABLE.csv (written by the fidelity study, one row per setting):
     setting,wall_s,nrmse_z,nrmse_x,scatter_z,scatter_x
     reference,3600,0,0,0.012,0.020
     E/10,1100,0.008,0.015,0.012,0.020
-wall_s: wall time of the setting's runs; nrmse_*: normalised RMSE of its mean
+wall_s: run time of the setting's runs on one free core (s; the fidelity
+report writes CPU seconds of the run loops, robust to a busy machine); nrmse_*: normalised RMSE of its mean
 z(t), x(t) against the reference; scatter_*: the seed-to-seed scatter in the
 same measure, drawn as a band for scale. The reference row (nrmse 0) is
 marked on the time axis only.
@@ -52,7 +53,7 @@ def plot(rows, out, target=0.03):
     ax.axhline(target, color="red", ls="--", label=f"target {target}")
     for r in ref:
         ax.axvline(r["wall_s"], color="k", lw=0.8, label=f"reference: {r['setting']}")
-    ax.set_xlabel("wall time (s)")
+    ax.set_xlabel("run time on one core (s)")
     ax.set_ylabel("normalised RMSE against the reference")
     ax.legend(fontsize=7)
     fig.savefig(out, dpi=130)

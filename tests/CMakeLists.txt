@@ -100,6 +100,11 @@ set_tests_properties(python.analysis PROPERTIES FIXTURES_REQUIRED quick_release
   ENVIRONMENT "HELESHAW_DECK_OUT=${DECK_OUT}/quick;MPLBACKEND=Agg")
 
 # The sweep runner with the real LAMMPS at the tiny scale (pytest)
+# the fidelity ladder's driver and report on constructed ladders
+add_test(NAME python.fidelity
+  COMMAND ${HELESHAW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_fidelity.py)
+set_tests_properties(python.fidelity PROPERTIES TIMEOUT 300)
+
 add_test(NAME python.sweeps
   COMMAND ${HELESHAW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sweep.py)
 set_tests_properties(python.sweeps PROPERTIES TIMEOUT 1800 PROCESSORS 2

@@ -1,0 +1,218 @@
+#!/usr/bin/env python3
+"""The fidelity ladder's report: error of each setting against the reference, and its cost.
+
+usage:
+  fidelity_report.py LADDER.toml DIR [-o OUTDIR] [--collect DEST]
+
+DIR holds the ladder's outputs (sweeps/fidelity.py run: DIR/beds/NAME,
+DIR/runs/NAME), or the raw data committed from them (--collect: trajectory,
+summaries and bed parameters of every job, nothing else), so the report can be
+regenerated without rerunning anything.
+
+For every run: the normalised RMSE (the paper's measure, analysis/published.py:
+RMSE over the common time range divided by the largest |value| of the curve
+it is compared with) of penetration z(t) and horizontal displacement x(t) against the run
+named by its `against` (default: the reference), over the time both cover;
+and its cost: CPU seconds of the release's run loops (relaxation included) plus
+those of the pour of its bed (from the logs: loop time x CPU use), i.e. the
+wall time of a 1-rank run on a free core, however busy the machine was.
+
+The seed-to-seed scatter: the runs of axis "scatter" and the run "preset" are
+one setting on different beds; at every time the sample standard deviation
+of their curves, RMS over time, over the largest |value| of their mean. It is
+the scatter of one run; a mean over n seeds scatters sqrt(n) times less.
+
+Writes OUTDIR/fidelity.csv (analysis/error_vs_cost.py's columns),
+OUTDIR/fidelity.md (the table), OUTDIR/fidelity.png (error against cost,
+log-log) and OUTDIR/fidelity_curves.png (the curves).
+"""
+import argparse
+import re
+import os
+import shutil
+import sys
+import tomllib
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import error_vs_cost  # noqa: E402
+import readers  # noqa: E402
+from published import nrmse  # noqa: E402
+
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+RAW = ("trajectory.dat", "release.summary", "bed.summary", "bed.params.in")
+LOGS = ("log.pour", "log.release")
+# the lines of a log the report and a reader need (collect keeps only these)
+KEEP = re.compile(r"^(LAMMPS \(|Loop time|.*% CPU use|Total wall time|timestep rule|WARNING|ERROR|relaxing|"
+                  r"intruder|BED|RELEASE)")
+
+
+def curves(run_dir):
+    tr = readers.read_trajectory(os.path.join(run_dir, "trajectory.dat"))
+    return tr["time"], tr["penetration"], tr["horizontal"], tr.meta
+
+
+def walltime(path):
+    return float(readers.read_summary(path)["walltime"])
+
+
+def cpu_seconds(job_dir):
+    """CPU seconds of every run loop in the job's log (loop time x CPU use x
+    ranks): what the job costs on a free core, whatever else the machine ran."""
+    for name in LOGS:
+        for path in (os.path.join(job_dir, name), os.path.join(job_dir, name + ".excerpt")):
+            if os.path.exists(path):
+                total, loop = 0.0, None
+                with open(path, errors="replace") as f:
+                    for line in f:
+                        m = re.match(r"Loop time of ([0-9.eE+-]+) on (\d+) procs", line)
+                        if m:
+                            loop = float(m.group(1)) * int(m.group(2))
+                            continue
+                        m = re.match(r"\s*([0-9.]+)% CPU use", line)
+                        if m and loop is not None:
+                            total += loop * float(m.group(1)) / 100.0
+                            loop = None
+                return total
+    raise ValueError(f"{job_dir}: no log")
+
+
+def compare(run, ref):
+    """nrmse of z and x of run against ref: RMSE over the time both cover,
+    over the largest |value| of the whole ref curve (a run shorter than its
+    reference, e.g. 0.05 s of an 0.15 s one, is measured on the scale of the
+    whole motion, not of its first, nearly still, part)."""
+    t, z, x, _ = run
+    tr, zr, xr, _ = ref
+    return [nrmse(t, z, tr, zr), nrmse(t, x, tr, xr)]
+
+
+def scatter(group):
+    """RMS over time of the across-seed sample std, over the max |mean|; z and x."""
+    hi = min(c[0][-1] for c in group)
+    grid = np.linspace(0.0, hi, 400)
+    out = []
+    for k in (1, 2):
+        ys = np.array([np.interp(grid, c[0], c[k]) for c in group])
+        sd = ys.std(axis=0, ddof=1)
+        out.append(float(np.sqrt(np.mean(sd ** 2)) / np.max(np.abs(ys.mean(axis=0)))))
+    return out
+
+
+def collect(d, src, dest):
+    for kind, names in (("beds", d["beds"]), ("runs", d["runs"])):
+        for n in names:
+            s = os.path.join(src, kind, n)
+            if not os.path.isdir(s):
+                continue
+            t = os.path.join(dest, kind, n)
+            os.makedirs(t, exist_ok=True)
+            for f in RAW:
+                if os.path.exists(os.path.join(s, f)):
+                    shutil.copy2(os.path.join(s, f), os.path.join(t, f))
+            for f in LOGS:
+                if os.path.exists(os.path.join(s, f)):
+                    with open(os.path.join(s, f), errors="replace") as src_f, \
+                            open(os.path.join(t, f + ".excerpt"), "w") as dst:
+                        dst.writelines(line for line in src_f if KEEP.match(line))
+    if os.path.exists(os.path.join(src, "manifest.json")):
+        shutil.copy2(os.path.join(src, "manifest.json"), os.path.join(dest, "manifest.json"))
+
+
+def report(d, src, outdir):
+    runs, done = d["runs"], {}
+    for n in runs:
+        p = os.path.join(src, "runs", n)
+        try:
+            done[n] = curves(p)
+        except (OSError, ValueError, KeyError):
+            print(f"fidelity_report: run {n}: no valid trajectory in {p}, left out", file=sys.stderr)
+    if "reference" not in done:
+        raise ValueError(f"no reference run in {src}/runs")
+    cost = {}    # CPU seconds: release (relaxation included), pour of its bed
+    for n in done:
+        bed = runs[n]["bed"]
+        cost[n] = (cpu_seconds(os.path.join(src, "runs", n)), cpu_seconds(os.path.join(src, "beds", bed)))
+    group = [done[n] for n in done if n == "preset" or runs[n]["axis"] == "scatter"]
+    sc = scatter(group) if len(group) >= 2 else [float("nan")] * 2
+    rows, table = [], []
+    ref_total = sum(cost["reference"])
+    for n in done:
+        against = runs[n].get("against", "reference")
+        if n == "reference" or against not in done:
+            e = [0.0, 0.0] if n == "reference" else [float("nan")] * 2
+        else:
+            e = compare(done[n], done[against])
+        meta = done[n][3]
+        total = sum(cost[n])
+        rows.append({"setting": n, "wall_s": total, "nrmse_z": e[0], "nrmse_x": e[1],
+                     "scatter_z": sc[0], "scatter_x": sc[1]})
+        table.append((n, runs[n].get("label", n), runs[n]["axis"], against if n != "reference" else "-",
+                      meta.get("E", "?"), meta.get("dt", "?"), done[n][0][-1], cost[n][1], cost[n][0], total,
+                      ref_total / total, e[0], e[1]))
+    os.makedirs(outdir, exist_ok=True)
+    csv = os.path.join(outdir, "fidelity.csv")
+    with open(csv, "w") as f:
+        f.write(",".join(error_vs_cost.COLUMNS) + "\n")
+        for r in rows:
+            if r["setting"] == "reference" or (np.isfinite(r["nrmse_z"]) and runs[r["setting"]]["axis"] != "scatter"):
+                f.write(",".join([r["setting"]] + [f"{r[k]:.6g}" for k in error_vs_cost.COLUMNS[1:]]) + "\n")
+    md = os.path.join(outdir, "fidelity.md")
+    with open(md, "w") as f:
+        f.write("| run | setting | axis | against | E (Pa) | dt (s) | t_end (s) | pour (CPU s) | release (CPU s) "
+                "| total (CPU s) | reference / total | NRMSE z | NRMSE x |\n")
+        f.write("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n")
+        for r in table:
+            f.write(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]} | {r[5]} | {r[6]:.3f} | {r[7]:.0f} | "
+                    f"{r[8]:.0f} | {r[9]:.0f} | {r[10]:.1f} | {r[11]:.4f} | {r[12]:.4f} |\n")
+        f.write(f"\nSeed-to-seed scatter of one run ({len(group)} beds of the preset): "
+                f"z {sc[0]:.4f}, x {sc[1]:.4f}.\n")
+    png = error_vs_cost.plot(error_vs_cost.read_table(csv), os.path.join(outdir, "fidelity.png"))
+    fig, axs = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
+    for n, (t, z, x, _) in done.items():
+        style = dict(lw=2.2, color="k") if n == "reference" else dict(lw=1)
+        axs[0].plot(t, z * 1e3, label=runs[n].get("label", n), **style)
+        axs[1].plot(t, x * 1e3, **style)
+    axs[0].set_ylabel("penetration z (mm)")
+    axs[1].set_ylabel("horizontal displacement x (mm)")
+    for a in axs:
+        a.set_xlabel("time (s)")
+    axs[0].legend(fontsize=7)
+    curves_png = os.path.join(outdir, "fidelity_curves.png")
+    fig.savefig(curves_png, dpi=120)
+    plt.close(fig)
+    return csv, md, png, curves_png
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("definition")
+    ap.add_argument("dir")
+    ap.add_argument("-o", "--outdir", default=None)
+    ap.add_argument("--collect", default=None, help="copy the raw data of DIR to this directory first")
+    a = ap.parse_args(argv)
+    with open(a.definition, "rb") as f:
+        d = tomllib.load(f)
+    src = a.dir
+    if a.collect:
+        collect(d, a.dir, a.collect)
+        src = a.collect
+    try:
+        for p in report(d, src, a.outdir or src):
+            print(p)
+    except ValueError as e:
+        print(f"fidelity_report: {e}", file=sys.stderr)
+        return 2
+    with open(os.path.join(a.outdir or src, "fidelity.md")) as f:
+        print(f.read())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

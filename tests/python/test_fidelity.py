@@ -1,0 +1,174 @@
+"""The fidelity ladder's driver and report on constructed ladders with known answers."""
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import fidelity_report
+
+HERE = os.path.dirname(__file__)
+ROOT = os.path.join(HERE, "..", "..")
+sys.path.insert(0, os.path.join(ROOT, "sweeps"))
+import fidelity  # noqa: E402
+
+COLUMNS = ("time xcm ycm zcm horizontal penetration vx vy vz angle omega gap fwall_x fwall_y fwall_z "
+           "fgrain_x fgrain_y fgrain_z ntouch rest")
+
+LADDER = """
+name = "t"
+scale = "tiny"
+[beds.b1]
+seed = 1
+[beds.b2]
+seed = 2
+[runs.reference]
+bed = "b1"
+axis = "reference"
+E = 5e8
+[runs.preset]
+bed = "b1"
+axis = "E"
+[runs.preset-seed2]
+bed = "b2"
+axis = "scatter"
+[runs.short]
+bed = "b1"
+axis = "body"
+against = "preset"
+maxtime = 0.05
+"""
+
+
+def write_run(d, t, z, x, loop=100.0, cpu=50.0):
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, "trajectory.dat"), "w") as f:
+        f.write("# trajectory\n# lammps 20250204 commit abc scale tiny seed 1 E 5e7 dt 1e-6\n# units\n")
+        f.write("# " + COLUMNS + "\n")
+        for ti, zi, xi in zip(t, z, x):
+            row = np.zeros(20)
+            row[0], row[4], row[5] = ti, xi, zi
+            f.write(" ".join(f"{v:.10e}" for v in row) + "\n")
+    with open(os.path.join(d, "release.summary"), "w") as f:
+        f.write(f"RELEASE time {t[-1]:.4f} s depth {z[-1]} m walltime 999 s seed 1\n")
+    with open(os.path.join(d, "log.release"), "w") as f:
+        # two loops: a relaxation and the release
+        f.write("LAMMPS (4 Feb 2025)\nLoop time of 10 on 1 procs for 10 steps with 5 atoms\n\n"
+                "100.0% CPU use with 1 MPI tasks x no OpenMP threads\nthermo lines\n"
+                f"Loop time of {loop} on 1 procs for 100 steps with 5 atoms\n\n"
+                f"{cpu}% CPU use with 1 MPI tasks x no OpenMP threads\n")
+
+
+def write_bed(d, loop=200.0):
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, "bed.summary"), "w") as f:
+        f.write("BED grains 10 height 0.05 m walltime 300 s seed 1\n")
+    with open(os.path.join(d, "log.pour"), "w") as f:
+        f.write(f"Loop time of {loop} on 2 procs for 100 steps with 5 atoms\n\n"
+                "50% CPU use with 2 MPI tasks x no OpenMP threads\n")
+    open(os.path.join(d, "bed.restart"), "w").write("x")
+
+
+@pytest.fixture
+def ladder(tmp_path):
+    toml = tmp_path / "ladder.toml"
+    toml.write_text(LADDER)
+    t = np.linspace(0.0, 0.15, 151)
+    zr, xr = 2.0 * t ** 2, np.maximum(t - 0.05, 0.0) * 0.2
+    out = tmp_path / "out"
+    write_bed(out / "beds" / "b1")
+    write_bed(out / "beds" / "b2")
+    write_run(out / "runs" / "reference", t, zr, xr)
+    write_run(out / "runs" / "preset", t, zr + 0.001, xr)             # z off by 1 mm
+    write_run(out / "runs" / "preset-seed2", t, zr + 0.003, xr + 0.002)
+    ts = t[t <= 0.05 + 1e-12]
+    write_run(out / "runs" / "short", ts, 2.0 * ts ** 2 + 0.0005, np.zeros_like(ts), loop=40.0, cpu=100.0)
+    return toml, out, t, zr, xr
+
+
+def test_report_numbers(ladder, tmp_path):
+    toml, out, t, zr, xr = ladder
+    import tomllib
+    d = tomllib.loads(toml.read_text())
+    csv, md, png, curves = fidelity_report.report(d, str(out), str(tmp_path / "rep"))
+    rows = {r["setting"]: r for r in __import__("error_vs_cost").read_table(csv)}
+    # CPU seconds: release 10 x 1.0 + 100 x 0.5 = 60, pour 200 x 2 ranks x 0.5 = 200
+    assert rows["reference"]["wall_s"] == pytest.approx(260.0)
+    # z shifted by 1 mm: NRMSE = 0.001 / max z of the reference; x the same: 0
+    assert rows["preset"]["nrmse_z"] == pytest.approx(0.001 / zr.max(), rel=1e-5)  # the CSV holds 6 digits
+    assert rows["preset"]["nrmse_x"] == pytest.approx(0.0, abs=1e-9)
+    # against the preset over its own 0.05 s, normalised by the whole preset curve's max
+    assert rows["short"]["nrmse_z"] == pytest.approx(0.0005 / (zr.max() + 0.001), rel=1e-5)  # the CSV holds 6 digits
+    assert rows["short"]["nrmse_x"] == pytest.approx(0.0, abs=1e-9)
+    assert rows["short"]["wall_s"] == pytest.approx(10.0 + 40.0 + 200.0)
+    # scatter: the preset and seed 2 differ by 2 mm in z everywhere: std = sqrt(2) mm
+    assert rows["preset"]["scatter_z"] == pytest.approx(np.sqrt(2) * 1e-3 / (zr.max() + 0.002), rel=1e-3)
+    # scatter rows are left out of the cost plot's table
+    assert "preset-seed2" not in rows
+    text = open(md).read()
+    assert "| preset | preset | E | reference |" in text and "Seed-to-seed scatter" in text
+    assert os.path.getsize(png) > 0 and os.path.getsize(curves) > 0
+
+
+def test_collect_keeps_what_the_report_needs(ladder, tmp_path):
+    toml, out, *_ = ladder
+    import tomllib
+    d = tomllib.loads(toml.read_text())
+    dest = tmp_path / "raw"
+    fidelity_report.collect(d, str(out), str(dest))
+    assert (dest / "runs" / "preset" / "log.release.excerpt").exists()
+    assert not (dest / "runs" / "preset" / "log.release").exists()
+    assert not (dest / "beds" / "b1" / "bed.restart").exists()    # no restart files in the repo
+    a = open(fidelity_report.report(d, str(out), str(tmp_path / "r1"))[0]).read()
+    b = open(fidelity_report.report(d, str(dest), str(tmp_path / "r2"))[0]).read()
+    assert a == b
+
+
+def test_report_needs_a_reference(ladder, tmp_path):
+    toml, out, *_ = ladder
+    import shutil
+    import tomllib
+    shutil.rmtree(out / "runs" / "reference")
+    with pytest.raises(ValueError, match="no reference run"):
+        fidelity_report.report(tomllib.loads(toml.read_text()), str(out), str(tmp_path / "rep"))
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda s: s.replace("[runs.reference]\nbed = \"b1\"\naxis = \"reference\"\n", ""), "no \\[runs.reference\\]"),
+    (lambda s: s.replace('bed = "b2"', 'bed = "b9"'), "bed 'b9' is not one of"),
+    (lambda s: s.replace('axis = "scatter"', 'axis = "colour"'), "axis must be one of"),
+    (lambda s: s.replace('against = "preset"', 'against = "nothing"'), "against 'nothing' is not a run"),
+])
+def test_bad_ladder_is_refused(tmp_path, edit, message):
+    p = tmp_path / "bad.toml"
+    p.write_text(edit(LADDER))
+    with pytest.raises(ValueError, match=message):
+        fidelity.load(str(p))
+
+
+def test_dry_run_lists_pending_jobs_with_their_variables(ladder, tmp_path):
+    toml, out, *_ = ladder
+    os.remove(out / "runs" / "preset" / "trajectory.dat")    # preset no longer valid: pending
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "sweeps", "fidelity.py"), "run", str(toml),
+                        "--out", str(out), "--dry-run"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert [l.split()[1] for l in lines] == ["preset"]
+    assert "-var scale tiny" in lines[0] and f"-var bed {out}/beds/b1" in lines[0]
+
+
+def test_a_running_job_is_adopted_not_restarted(ladder, tmp_path):
+    toml, out, *_ = ladder
+    os.remove(out / "runs" / "preset" / "trajectory.dat")
+    os.rename(out / "runs" / "preset", out / "runs" / "preset.partial")
+    # a live process owns the partial directory
+    sleeper = subprocess.Popen(["sleep", "3"])
+    (out / "runs" / "preset.partial" / "owner").write_text(f"{sleeper.pid}\n")
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "sweeps", "fidelity.py"), "run", str(toml),
+                        "--out", str(out)], capture_output=True, text=True, timeout=60,
+                       env=dict(os.environ, LMP="/bin/false"))
+    sleeper.wait()
+    assert "preset still running" in r.stdout
+    # it ended without a valid trajectory: failed, not rerun (LMP would fail anyway)
+    assert "not done: preset" in r.stdout and r.returncode == 1
