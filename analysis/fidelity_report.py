@@ -13,7 +13,8 @@ For every run: the normalised RMSE (the paper's measure, analysis/published.py:
 RMSE over the common time range divided by the largest |value| of the curve
 it is compared with) of penetration z(t) and horizontal displacement x(t) against the run
 named by its `against` (default: the reference), over the time both cover;
-and its cost: CPU seconds of the release's run loops (relaxation included) plus
+and, for scale, against the run "preset" (the setting changed, all else
+equal); and its cost: CPU seconds of the release's run loops (relaxation included) plus
 those of the pour of its bed (from the logs: loop time x CPU use), i.e. the
 wall time of a 1-rank run on a free core, however busy the machine was.
 
@@ -105,6 +106,10 @@ def scatter(group):
     return out
 
 
+def num4(v):
+    return "-" if not np.isfinite(v) else f"{v:.4f}"
+
+
 def collect(d, src, dest):
     for kind, names in (("beds", d["beds"]), ("runs", d["runs"])):
         for n in names:
@@ -153,9 +158,12 @@ def report(d, src, outdir):
         total = sum(cost[n])
         rows.append({"setting": n, "wall_s": total, "nrmse_z": e[0], "nrmse_x": e[1],
                      "scatter_z": sc[0], "scatter_x": sc[1]})
+        # and against the preset (one change from it, the rest equal)
+        p = compare(done[n], done["preset"]) if "preset" in done and n not in ("preset", "reference") \
+            else [float("nan")] * 2
         table.append((n, runs[n].get("label", n), runs[n]["axis"], against if n != "reference" else "-",
                       meta.get("E", "?"), meta.get("dt", "?"), done[n][0][-1], cost[n][1], cost[n][0], total,
-                      ref_total / total, e[0], e[1]))
+                      ref_total / total, e[0], e[1], p[0], p[1]))
     os.makedirs(outdir, exist_ok=True)
     csv = os.path.join(outdir, "fidelity.csv")
     with open(csv, "w") as f:
@@ -166,11 +174,11 @@ def report(d, src, outdir):
     md = os.path.join(outdir, "fidelity.md")
     with open(md, "w") as f:
         f.write("| run | setting | axis | against | E (Pa) | dt (s) | t_end (s) | pour (CPU s) | release (CPU s) "
-                "| total (CPU s) | reference / total | NRMSE z | NRMSE x |\n")
-        f.write("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n")
+                "| total (CPU s) | reference / total | NRMSE z | NRMSE x | z vs preset | x vs preset |\n")
+        f.write("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n")
         for r in table:
-            f.write(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]} | {r[5]} | {r[6]:.3f} | {r[7]:.0f} | "
-                    f"{r[8]:.0f} | {r[9]:.0f} | {r[10]:.1f} | {r[11]:.4f} | {r[12]:.4f} |\n")
+            f.write(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]:.3g} | {r[5]:.4g} | {r[6]:.3f} | {r[7]:.0f} | "
+                    f"{r[8]:.0f} | {r[9]:.0f} | {r[10]:.1f} | {num4(r[11])} | {num4(r[12])} | {num4(r[13])} | {num4(r[14])} |\n")
         f.write(f"\nSeed-to-seed scatter of one run ({len(group)} beds of the preset): "
                 f"z {sc[0]:.4f}, x {sc[1]:.4f}.\n")
     png = error_vs_cost.plot(error_vs_cost.read_table(csv), os.path.join(outdir, "fidelity.png"))
