@@ -18,6 +18,10 @@ equal); and its cost: CPU seconds of the release's run loops (relaxation include
 those of the pour of its bed (from the logs: loop time x CPU use), i.e. the
 wall time of a 1-rank run on a free core, however busy the machine was.
 
+A run that stopped (DIR/runs/NAME.partial with a trajectory but no summary,
+e.g. fix dem/guard) is shown up to where it stopped, with the error, and left
+out of the cost plot.
+
 The seed-to-seed scatter: the runs of axis "scatter" and the run "preset" are
 one setting on different beds; at every time the sample standard deviation
 of their curves, RMS over time, over the largest |value| of their mean. It is
@@ -106,15 +110,27 @@ def scatter(group):
     return out
 
 
+def stop_reason(job_dir):
+    for name in ("log.release", "log.release.excerpt"):
+        try:
+            with open(os.path.join(job_dir, name), errors="replace") as f:
+                errs = [line.strip() for line in f if line.startswith("ERROR")]
+            if errs:
+                return errs[-1].split(" (/")[0].replace("ERROR: ", "")[:100] + " ..."
+        except OSError:
+            pass
+    return "no error line"
+
+
 def num4(v):
     return "-" if not np.isfinite(v) else f"{v:.4f}"
 
 
 def collect(d, src, dest):
     for kind, names in (("beds", d["beds"]), ("runs", d["runs"])):
-        for n in names:
+        for n in list(names) + [n + ".partial" for n in names]:
             s = os.path.join(src, kind, n)
-            if not os.path.isdir(s):
+            if not os.path.isdir(s) or (n.endswith(".partial") and os.path.isdir(s[:-len(".partial")])):
                 continue
             t = os.path.join(dest, kind, n)
             os.makedirs(t, exist_ok=True)
@@ -131,11 +147,16 @@ def collect(d, src, dest):
 
 
 def report(d, src, outdir):
-    runs, done = d["runs"], {}
+    runs, done, stopped, where = d["runs"], {}, set(), {}
     for n in runs:
         p = os.path.join(src, "runs", n)
+        if not os.path.exists(os.path.join(p, "release.summary")) and os.path.isdir(p + ".partial"):
+            p += ".partial"    # a run that stopped (fix dem/guard, ...): its curves up to there
         try:
             done[n] = curves(p)
+            where[n] = p
+            if p.endswith(".partial"):
+                stopped.add(n)
         except (OSError, ValueError, KeyError):
             print(f"fidelity_report: run {n}: no valid trajectory in {p}, left out", file=sys.stderr)
     if "reference" not in done:
@@ -143,7 +164,7 @@ def report(d, src, outdir):
     cost = {}    # CPU seconds: release (relaxation included), pour of its bed
     for n in done:
         bed = runs[n]["bed"]
-        cost[n] = (cpu_seconds(os.path.join(src, "runs", n)), cpu_seconds(os.path.join(src, "beds", bed)))
+        cost[n] = (cpu_seconds(where[n]), cpu_seconds(os.path.join(src, "beds", bed)))
     group = [done[n] for n in done if n == "preset" or runs[n]["axis"] == "scatter"]
     sc = scatter(group) if len(group) >= 2 else [float("nan")] * 2
     rows, table = [], []
@@ -161,7 +182,8 @@ def report(d, src, outdir):
         # and against the preset (one change from it, the rest equal)
         p = compare(done[n], done["preset"]) if "preset" in done and n not in ("preset", "reference") \
             else [float("nan")] * 2
-        table.append((n, runs[n].get("label", n), runs[n]["axis"], against if n != "reference" else "-",
+        table.append((n, runs[n].get("label", n) + (f" (stopped at {done[n][0][-1]:.3f} s: {stop_reason(where[n])})"
+                                                     if n in stopped else ""), runs[n]["axis"], against if n != "reference" else "-",
                       meta.get("E", "?"), meta.get("dt", "?"), done[n][0][-1], cost[n][1], cost[n][0], total,
                       ref_total / total, e[0], e[1], p[0], p[1]))
     os.makedirs(outdir, exist_ok=True)
@@ -169,7 +191,8 @@ def report(d, src, outdir):
     with open(csv, "w") as f:
         f.write(",".join(error_vs_cost.COLUMNS) + "\n")
         for r in rows:
-            if r["setting"] == "reference" or (np.isfinite(r["nrmse_z"]) and runs[r["setting"]]["axis"] != "scatter"):
+            if r["setting"] == "reference" or (np.isfinite(r["nrmse_z"]) and runs[r["setting"]]["axis"] != "scatter"
+                                                and r["setting"] not in stopped):
                 f.write(",".join([r["setting"]] + [f"{r[k]:.6g}" for k in error_vs_cost.COLUMNS[1:]]) + "\n")
     md = os.path.join(outdir, "fidelity.md")
     with open(md, "w") as f:
@@ -177,8 +200,9 @@ def report(d, src, outdir):
                 "| total (CPU s) | reference / total | NRMSE z | NRMSE x | z vs preset | x vs preset |\n")
         f.write("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n")
         for r in table:
+            cost_cols = (f"{r[8]:.0f} | {r[9]:.0f} | {r[10]:.1f}" if r[0] not in stopped else "- | - | -")
             f.write(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]:.3g} | {r[5]:.4g} | {r[6]:.3f} | {r[7]:.0f} | "
-                    f"{r[8]:.0f} | {r[9]:.0f} | {r[10]:.1f} | {num4(r[11])} | {num4(r[12])} | {num4(r[13])} | {num4(r[14])} |\n")
+                    f"{cost_cols} | {num4(r[11])} | {num4(r[12])} | {num4(r[13])} | {num4(r[14])} |\n")
         f.write(f"\nSeed-to-seed scatter of one run ({len(group)} beds of the preset): "
                 f"z {sc[0]:.4f}, x {sc[1]:.4f}.\n")
     png = error_vs_cost.plot(error_vs_cost.read_table(csv), os.path.join(outdir, "fidelity.png"))
