@@ -170,6 +170,23 @@ void FixRigidSingle::final_integrate()
 }
 
 /* ----------------------------------------------------------------------
+   fix rigid's p = (ex ey ez) d (MathExtra::matvec) and v = omega x p + vcm,
+   operation for operation
+------------------------------------------------------------------------- */
+
+static inline void displacement_and_velocity(const double *ex, const double *ey, const double *ez,
+                                             const double *w, const double *vc, const double *d,
+                                             double *p, double *v)
+{
+  p[0] = ex[0] * d[0] + ey[0] * d[1] + ez[0] * d[2];
+  p[1] = ex[1] * d[0] + ey[1] * d[1] + ez[1] * d[2];
+  p[2] = ex[2] * d[0] + ey[2] * d[1] + ez[2] * d[2];
+  v[0] = w[1] * p[2] - w[2] * p[1] + vc[0];
+  v[1] = w[2] * p[0] - w[0] * p[2] + vc[1];
+  v[2] = w[0] * p[1] - w[1] * p[0] + vc[2];
+}
+
+/* ----------------------------------------------------------------------
    fix rigid's set_xv() for one body, no virial, spheres
 ------------------------------------------------------------------------- */
 
@@ -181,8 +198,8 @@ void FixRigidSingle::set_xv_fast()
   const double ex[3] = {ex_space[0][0], ex_space[0][1], ex_space[0][2]};
   const double ey[3] = {ey_space[0][0], ey_space[0][1], ey_space[0][2]};
   const double ez[3] = {ez_space[0][0], ez_space[0][1], ez_space[0][2]};
-  const double w0 = omega[0][0], w1 = omega[0][1], w2 = omega[0][2];
-  const double vc0 = vcm[0][0], vc1 = vcm[0][1], vc2 = vcm[0][2];
+  const double w[3] = {omega[0][0], omega[0][1], omega[0][2]};
+  const double vc[3] = {vcm[0][0], vcm[0][1], vcm[0][2]};
   const double c0 = xcm[0][0], c1 = xcm[0][1], c2 = xcm[0][2];
   const bool spheres = extended;
 
@@ -192,16 +209,11 @@ void FixRigidSingle::set_xv_fast()
     const int ybox = (im >> IMGBITS & IMGMASK) - IMGMAX;
     const int zbox = (im >> IMG2BITS) - IMGMAX;
 
-    // x = displacement from the centre of mass in the body's orientation
-    // (MathExtra::matvec), v = vcm + omega x displacement
-    const double *d = displace[i];
-    const double p0 = ex[0] * d[0] + ey[0] * d[1] + ez[0] * d[2];
-    const double p1 = ex[1] * d[0] + ey[1] * d[1] + ez[1] * d[2];
-    const double p2 = ex[2] * d[0] + ey[2] * d[1] + ez[2] * d[2];
-    double *vi = v[i];
-    vi[0] = w1 * p2 - w2 * p1 + vc0;
-    vi[1] = w2 * p0 - w0 * p2 + vc1;
-    vi[2] = w0 * p1 - w1 * p0 + vc2;
+    // x = displacement from the centre of mass in the body's orientation,
+    // v = vcm + omega x displacement
+    double p[3];
+    displacement_and_velocity(ex, ey, ez, w, vc, displace[i], p, v[i]);
+    const double p0 = p[0], p1 = p[1], p2 = p[2];
 
     // add the centre of mass, back into the box by the atom's image
     double *xi = x[i];
@@ -210,9 +222,9 @@ void FixRigidSingle::set_xv_fast()
     xi[2] = p2 + (c2 - zbox * zprd);
 
     if (spheres && (eflags[i] & SPHERE)) {
-      omega_one[i][0] = w0;
-      omega_one[i][1] = w1;
-      omega_one[i][2] = w2;
+      omega_one[i][0] = w[0];
+      omega_one[i][1] = w[1];
+      omega_one[i][2] = w[2];
     }
   }
 }
@@ -228,23 +240,17 @@ void FixRigidSingle::set_v_fast()
   const double ex[3] = {ex_space[0][0], ex_space[0][1], ex_space[0][2]};
   const double ey[3] = {ey_space[0][0], ey_space[0][1], ey_space[0][2]};
   const double ez[3] = {ez_space[0][0], ez_space[0][1], ez_space[0][2]};
-  const double w0 = omega[0][0], w1 = omega[0][1], w2 = omega[0][2];
-  const double vc0 = vcm[0][0], vc1 = vcm[0][1], vc2 = vcm[0][2];
+  const double w[3] = {omega[0][0], omega[0][1], omega[0][2]};
+  const double vc[3] = {vcm[0][0], vcm[0][1], vcm[0][2]};
   const bool spheres = extended;
 
   for (const int i : members) {
-    const double *d = displace[i];
-    const double p0 = ex[0] * d[0] + ey[0] * d[1] + ez[0] * d[2];
-    const double p1 = ex[1] * d[0] + ey[1] * d[1] + ez[1] * d[2];
-    const double p2 = ex[2] * d[0] + ey[2] * d[1] + ez[2] * d[2];
-    double *vi = v[i];
-    vi[0] = w1 * p2 - w2 * p1 + vc0;
-    vi[1] = w2 * p0 - w0 * p2 + vc1;
-    vi[2] = w0 * p1 - w1 * p0 + vc2;
+    double p[3];
+    displacement_and_velocity(ex, ey, ez, w, vc, displace[i], p, v[i]);
     if (spheres && (eflags[i] & SPHERE)) {
-      omega_one[i][0] = w0;
-      omega_one[i][1] = w1;
-      omega_one[i][2] = w2;
+      omega_one[i][0] = w[0];
+      omega_one[i][1] = w[1];
+      omega_one[i][2] = w[2];
     }
   }
 }

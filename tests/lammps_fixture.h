@@ -114,6 +114,31 @@ class LammpsTest : public ::testing::Test {
   }
 };
 
+// Per-atom (or other) state of two runs, quantity by quantity, equal to the
+// last bit; names[q] labels quantity q (3 values per atom: "atom N[c]"), a
+// quantity past the names is labelled by its element
+inline void expect_bitwise_equal(const std::vector<std::vector<double>> &a,
+                                 const std::vector<std::vector<double>> &b, const std::string &when,
+                                 const std::vector<std::string> &names)
+{
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t q = 0; q < a.size(); q++) {
+    ASSERT_EQ(a[q].size(), b[q].size());
+    const std::string name = q < names.size() ? names[q] : "quantity " + std::to_string(q);
+    int bad = 0;
+    for (size_t k = 0; k < a[q].size(); k++)
+      if (a[q][k] != b[q][k] && bad++ < 5) {
+        if (q < names.size())
+          ADD_FAILURE() << when << ": " << name << " of atom " << k / 3 + 1 << "[" << k % 3 << "] "
+                        << num(a[q][k]) << " != " << num(b[q][k]);
+        else
+          ADD_FAILURE() << when << ": " << name << " element " << k << " " << num(a[q][k])
+                        << " != " << num(b[q][k]);
+      }
+    EXPECT_EQ(bad, 0) << when << ": " << name;
+  }
+}
+
 // A bad-input case: the command's arguments and a fragment of the error expected.
 struct BadInput {
   const char *args;

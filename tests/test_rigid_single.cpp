@@ -34,7 +34,7 @@ struct Variant {
 
 void PrintTo(const Variant &v, std::ostream *os) { *os << v.name; }
 
-const char *const QUANTITY[] = {"x", "v", "f", "torque", "omega"};
+const std::vector<std::string> QUANTITIES = {"x", "v", "f", "torque", "omega"};
 
 class RigidSingleTest : public LammpsTest {
  protected:
@@ -87,20 +87,6 @@ class RigidSingleTest : public LammpsTest {
   }
 };
 
-void expect_bitwise_equal(const std::vector<std::vector<double>> &a,
-                          const std::vector<std::vector<double>> &b, const std::string &when)
-{
-  ASSERT_EQ(a.size(), b.size());
-  for (size_t q = 0; q < a.size(); q++) {
-    ASSERT_EQ(a[q].size(), b[q].size());
-    int bad = 0;
-    for (size_t k = 0; k < a[q].size(); k++)
-      if (a[q][k] != b[q][k] && bad++ < 5)
-        ADD_FAILURE() << when << ": " << (q < 5 ? QUANTITY[q] : "body") << " element " << k << " "
-                      << num(a[q][k]) << " != " << num(b[q][k]);
-    EXPECT_EQ(bad, 0) << when << ": " << (q < 5 ? QUANTITY[q] : "body");
-  }
-}
 
 class RigidSingleVariants : public RigidSingleTest, public ::testing::WithParamInterface<Variant> {};
 
@@ -136,7 +122,7 @@ TEST_P(RigidSingleVariants, SameAsFixRigidSingle)
       auto s = state();
       std::swap(stock, lmp);
       return s;
-    }(), std::string(v.name) + " step " + num(300 * chunk));
+    }(), std::string(v.name) + " step " + num(300 * chunk), QUANTITIES);
     contacts = std::max(contacts, evaluate("c_nc"));
     // atoms on the other side of x = 0 than the centre: image flags differ
     if (v.periodic) {
@@ -191,7 +177,7 @@ TEST_F(RigidSingleTest, RestartContinuesIdentically)
           "timestep 2e-6", "thermo_style custom step", "thermo 0", "run 1000 post no"});
     after[k] = state();
   }
-  expect_bitwise_equal(after[0], after[1], "1000 steps after the restart");
+  expect_bitwise_equal(after[0], after[1], "1000 steps after the restart", QUANTITIES);
 }
 
 // bad input: a body style is refused (the body is the group), other

@@ -119,22 +119,8 @@ class WallCellTest : public LammpsTest {
   }
 };
 
-const char *const QUANTITY[] = {"x", "v", "f", "torque", "omega"};
+const std::vector<std::string> QUANTITIES = {"x", "v", "f", "torque", "omega"};
 
-void expect_bitwise_equal(const std::vector<std::vector<double>> &a,
-                          const std::vector<std::vector<double>> &b, const std::string &when)
-{
-  ASSERT_EQ(a.size(), b.size());
-  for (size_t q = 0; q < a.size(); q++) {
-    ASSERT_EQ(a[q].size(), b[q].size());
-    int bad = 0;
-    for (size_t k = 0; k < a[q].size(); k++)
-      if (a[q][k] != b[q][k] && bad++ < 5)
-        ADD_FAILURE() << when << ": " << QUANTITY[q] << " of atom " << k / 3 + 1 << "["
-                      << k % 3 << "] " << num(a[q][k]) << " != " << num(b[q][k]);
-    EXPECT_EQ(bad, 0) << when << ": " << QUANTITY[q];
-  }
-}
 
 // per atom: 6 plane slots of (flag, fx, fy, fz) from wall/cell, or the same
 // assembled from the stock fixes (plates and floor hold two slots each)
@@ -210,7 +196,7 @@ TEST_P(WallCellModels, SameAsStockWallGran)
       auto s = state();
       std::swap(stock, lmp);
       return s;
-    }(), when);
+    }(), when, QUANTITIES);
     const auto sc = slots(lmp, true), ss = slots(stock, false);
     for (size_t k = 0; k < sc.size(); k++) ASSERT_EQ(sc[k], ss[k]) << when << " column " << k;
     // what the scene exercised, from wall/cell's columns
@@ -319,7 +305,7 @@ TEST_P(WallCellFastPath, SameAsGenericPath)
       auto s = state();
       std::swap(generic, lmp);
       return s;
-    }(), when);
+    }(), when, QUANTITIES);
     const auto sf = slots(lmp, true);
     std::swap(generic, lmp);
     const auto sg = slots(lmp, true);
@@ -414,7 +400,7 @@ TEST_F(WallCellTest, SameAsStockWithContactsBetweenBuilds)
     auto s = state();
     std::swap(stock, lmp);
     return s;
-  }(), "after 2500 steps");
+  }(), "after 2500 steps", QUANTITIES);
   // every grain bounced: its velocity along its plane's normal reversed
   const auto v = gather("v", 3);
   for (int g = 0; g < 6; g++) {
@@ -447,7 +433,7 @@ TEST_F(WallCellTest, RestartContinuesIdentically)
     results.push_back(state());
     fresh();
   }
-  expect_bitwise_equal(results[0], results[1], "after restart, wall/cell vs stock");
+  expect_bitwise_equal(results[0], results[1], "after restart, wall/cell vs stock", QUANTITIES);
 
   // wall/cell without the restart: the same two runs in one instance (a
   // run's setup computes forces without updating history, so two runs of
@@ -475,7 +461,7 @@ TEST_F(WallCellTest, RestartContinuesIdentically)
   walls(true, model);
   motion(false);
   cmd("run " + num(HALF) + " post no");
-  expect_bitwise_equal(grains_only(state()), grains_only(straight), "restart vs straight run");
+  expect_bitwise_equal(grains_only(state()), grains_only(straight), "restart vs straight run", QUANTITIES);
 
   // and the check can fail: a new fix ID starts without history
   fresh();
