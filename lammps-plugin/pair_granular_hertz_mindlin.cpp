@@ -66,7 +66,8 @@ using namespace Granular_NS;
 static constexpr double EPSILON = 1e-10;
 
 // the contact model over lanes, two builds (defined after compute())
-// lanes per block: a block's 33 arrays (68 kB) stay in the L2 cache
+// lanes per block: a block's 33 arrays (25 kB) stay in the L1 and L2 caches; measured
+// on the 4000-grain bed (perf samples, busy machine): 96 lanes beat 32 and 256
 static constexpr int BLOCK = 96;
 static void kernel_avx2(int, PairGranularHertzMindlin::Lanes &, double, bool);
 static void kernel_sse2(int, PairGranularHertzMindlin::Lanes &, double, bool);
