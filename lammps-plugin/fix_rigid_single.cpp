@@ -58,8 +58,7 @@ std::vector<char *> with_single(LAMMPS *lmp, int narg, char **arg)
 }    // namespace
 
 FixRigidSingle::FixRigidSingle(LAMMPS *lmp, int narg, char **arg) :
-    FixRigid(lmp, narg + 1, with_single(lmp, narg, arg).data()), fast(false), fast_extract(0),
-    members_nlocal(-1), members_step(-1)
+    FixRigid(lmp, narg + 1, with_single(lmp, narg, arg).data()), fast(0), members_nlocal(-1), members_step(-1)
 {
 }
 
@@ -68,8 +67,7 @@ FixRigidSingle::FixRigidSingle(LAMMPS *lmp, int narg, char **arg) :
 void FixRigidSingle::init()
 {
   FixRigid::init();
-  fast = fast_possible();
-  fast_extract = fast ? 1 : 0;
+  fast = fast_possible() ? 1 : 0;
   members_nlocal = -1;
 }
 
@@ -84,7 +82,7 @@ bool FixRigidSingle::fast_possible() const
 void *FixRigidSingle::extract(const char *str, int &dim)
 {
   dim = 0;
-  if (strcmp(str, "fast") == 0) return &fast_extract;
+  if (strcmp(str, "fast") == 0) return &fast;
   return FixRigid::extract(str, dim);
 }
 

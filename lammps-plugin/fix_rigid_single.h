@@ -32,8 +32,7 @@ class FixRigidSingle : public FixRigid {
   void compute_forces_and_torques() override;
 
  private:
-  bool fast;             // the loops below apply (else fix rigid's own)
-  int fast_extract;      // extract("fast"): 1 if they apply
+  int fast;              // 1: the loops below apply (else fix rigid's own); extract("fast")
   std::vector<int> members;    // local atoms of the body, in index order
   int members_nlocal;
   bigint members_step;

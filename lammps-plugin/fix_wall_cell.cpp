@@ -222,6 +222,11 @@ void FixWallCell::init()
 
   model->dt = update->dt;
 
+  // post_force_fast's list of atoms near a plane relies on no atom moving
+  // more than skin/2 between neighbor list builds: these settings ensure it
+  near_exact = neighbor->every == 1 && neighbor->delay == 0 && neighbor->dist_check && neighbor->skin > 0.0;
+  near_nlocal = -1;
+
   // the first rigid fix gives body masses, as in fix wall/gran
   fix_rigid = nullptr;
   for (auto &f : modify->get_fix_list())
@@ -456,7 +461,7 @@ void FixWallCell::post_force_fast()
   // build, all atoms are visited (contacts ended are released then) and
   // those within reach are listed; the steps in between visit the list only.
   // With other neighbor settings every atom is visited every step.
-  const bool full = !near_exact() || neighbor->ago == 0 || update->setupflag || nlocal != near_nlocal;
+  const bool full = !near_exact || neighbor->ago == 0 || update->setupflag || nlocal != near_nlocal;
   const double reach = neighbor->skin;
   if (full) {
     near.clear();
@@ -605,16 +610,6 @@ void FixWallCell::post_force_fast()
     }
     if (now != touched) touching[i] = now;
   }
-}
-
-/* ----------------------------------------------------------------------
-   neighbor settings under which no atom moves more than skin/2 between
-   list builds (post_force_fast's list of atoms near a plane relies on it)
-------------------------------------------------------------------------- */
-
-bool FixWallCell::near_exact() const
-{
-  return neighbor->every == 1 && neighbor->delay == 0 && neighbor->dist_check && neighbor->skin > 0.0;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -86,7 +86,7 @@ class FixWallCell : public Fix {
   // neighbor list build (post_force_fast)
   std::vector<int> near;
   int near_nlocal = -1;
-  bool near_exact() const;
+  bool near_exact = false;    // neighbor settings allow the list (set in init())
 
   void release(int, int);
 };

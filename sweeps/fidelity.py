@@ -32,7 +32,7 @@ import tomllib
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from sweep import bed_valid, fmt, git_commit, last_error, run_valid  # noqa: E402
+from sweep import bed_valid, git_commit, last_error, lmp_vars, run_valid  # noqa: E402
 
 META = ("bed", "axis", "label", "against")
 AXES = ("reference", "E", "safety", "bed", "width", "body", "scatter")
@@ -57,13 +57,6 @@ def load(path):
     d.setdefault("release", {})
     d["path"] = os.path.abspath(path)
     return d
-
-
-def lmp_args(variables):
-    out = []
-    for k, v in variables.items():
-        out += ["-var", k, fmt(v)]
-    return out
 
 
 def owner(work):
@@ -125,13 +118,13 @@ class Ladder:
 
     def bed_command(self, name, work):
         v = {"scale": self.d["scale"], **self.d["beds"][name], "out": work}
-        return [self.lmp, "-in", "in.pour", "-log", os.path.join(work, "log.pour"), "-screen", "none"] + lmp_args(v)
+        return [self.lmp, "-in", "in.pour", "-log", os.path.join(work, "log.pour"), "-screen", "none"] + lmp_vars(v)
 
     def run_command(self, name, work):
         r = self.d["runs"][name]
         v = {"scale": self.d["scale"], **self.d["release"], **{k: x for k, x in r.items() if k not in META},
              "bed": self.bed_dir(r["bed"]), "out": work}
-        return [self.lmp, "-in", "in.release", "-log", os.path.join(work, "log.release"), "-screen", "none"] + lmp_args(v)
+        return [self.lmp, "-in", "in.release", "-log", os.path.join(work, "log.release"), "-screen", "none"] + lmp_vars(v)
 
     def record(self, key, **kw):
         self.manifest["jobs"].setdefault(key, {}).update(kw)
