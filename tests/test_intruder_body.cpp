@@ -13,7 +13,7 @@ const double IAX = M * R * R / 2, ICR = M * (3 * R * R + H * H) / 12;
 
 class BodyTest : public LammpsTest {
  protected:
-  void build(double lx = 0.0, double ly = 0.0)
+  void build(double lx = 0.0, double ly = 0.0, const std::string &body_gravity = "none")
   {
     const std::string dir = scratch();
     cmds({"units si", "atom_style sphere", "boundary f f f", "atom_modify map array",
@@ -25,6 +25,7 @@ class BodyTest : public LammpsTest {
           "variable M equal 0.255", "variable a equal 0.001", "variable cx equal 0.0375",
           "variable cy equal 0.0265", "variable cz equal 0.1", "variable out string " + dir,
           "variable Lx string " + std::to_string(lx), "variable Ly string " + std::to_string(ly),
+          "variable body_gravity string " + body_gravity,
           "include " HELESHAW_INPUTS "/intruder.in", "timestep 1e-6",
           "compute_modify thermo_temp extra/dof 0",
           "compute intr intruder intruder/wall wall xlo axis y",
@@ -101,6 +102,23 @@ TEST_F(BodyTest, FallsWithGravity)
   const double t = 5000 * 1e-6;
   EXPECT_NEAR(evaluate("c_intr[8]"), -9.81 * t, 9.81 * 1e-6);
   EXPECT_NEAR(evaluate("c_intr[5]"), 0.5 * 9.81 * t * t, 9.81 * 1e-6 * t);
+}
+
+// in.release's way: fix gravity on the grains only (here: none), the body's
+// weight M g at its centre through fix rigid's gravity keyword (intruder.in's
+// body_gravity). The same fall as above, and compute intruder/wall's force of
+// the grains (total force minus walls minus gravity) stays zero in free fall:
+// the per-atom forces now hold no gravity, and the compute subtracts none.
+TEST_F(BodyTest, FallsWithGravityAtItsCentre)
+{
+  build(0.0, 0.0, "gravity");
+  cmds({"group grains type 1", "fix gravity grains gravity 9.81 vector 0 0 -1", "thermo 5000",
+        "run 5000"});
+  const double t = 5000 * 1e-6;
+  EXPECT_NEAR(evaluate("c_intr[8]"), -9.81 * t, 9.81 * 1e-6);
+  EXPECT_NEAR(evaluate("c_intr[5]"), 0.5 * 9.81 * t * t, 9.81 * 1e-6 * t);
+  // 1e-9 N against the weight 2.5 N: round-off of the sums over the shell
+  for (int k = 15; k <= 17; k++) EXPECT_NEAR(evaluate("c_intr[" + std::to_string(k) + "]"), 0.0, 1e-9);
 }
 
 }    // namespace
