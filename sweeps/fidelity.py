@@ -127,7 +127,10 @@ class Ladder:
         return [self.lmp, "-in", "in.release", "-log", os.path.join(work, "log.release"), "-screen", "none"] + lmp_vars(v)
 
     def record(self, key, **kw):
-        self.manifest["jobs"].setdefault(key, {}).update(kw)
+        job = self.manifest["jobs"].setdefault(key, {})
+        if kw.get("status") == "done":
+            job.pop("error", None)    # a rerun that succeeded: the earlier failure is history
+        job.update(kw)
         tmp = os.path.join(self.dir, "manifest.json.tmp")
         with open(tmp, "w") as f:
             json.dump(self.manifest, f, indent=1)

@@ -172,3 +172,14 @@ def test_a_running_job_is_adopted_not_restarted(ladder, tmp_path):
     assert "preset still running" in r.stdout
     # it ended without a valid trajectory: failed, not rerun (LMP would fail anyway)
     assert "not done: preset" in r.stdout and r.returncode == 1
+
+
+def test_a_job_done_on_rerun_loses_its_earlier_error(tmp_path):
+    # the manifest keeps every job's record across invocations; a job that
+    # failed once and then succeeded must not still read as failed
+    d = {"name": "t", "path": "t.toml", "parallel": 1}
+    lad = fidelity.Ladder(d, tmp_path)
+    lad.record("run/a", status="failed", error="bed b failed", wall_s=1.0)
+    lad.record("run/a", status="done", wall_s=2.0)
+    again = fidelity.Ladder(d, tmp_path)    # as read back by the next invocation
+    assert again.manifest["jobs"]["run/a"] == {"status": "done", "wall_s": 2.0}
