@@ -7,8 +7,9 @@ usage:
 LADDER.toml (sweeps/fidelity.toml) holds `scale`, `parallel`, a [release] table
 of variables common to every release, [beds.NAME] tables of in.pour variables
 and [runs.NAME] tables naming their `bed`, their `axis` (reference, E, safety,
-bed, width, body, scatter), an optional `label` and `against` (the run it is
-compared with; default "reference") and in.release variables.
+bed, width, body, scatter, roundoff: the same run on another commit), an
+optional `label` and `against` (the run it is compared with; default
+"reference") and in.release variables.
 
 Each job is one 1-rank `lmp` process, PARALLEL at a time. A release starts once
 its bed exists; ready releases go first, in the file's order (put the longest
@@ -35,7 +36,7 @@ sys.path.insert(0, HERE)
 from sweep import bed_valid, git_commit, last_error, lmp_vars, run_valid  # noqa: E402
 
 META = ("bed", "axis", "label", "against")
-AXES = ("reference", "E", "safety", "bed", "width", "body", "scatter")
+AXES = ("reference", "E", "safety", "bed", "width", "body", "scatter", "roundoff")
 
 
 def load(path):
