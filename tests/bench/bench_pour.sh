@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Benchmark: the same bed (N, cell, contact model, timestep, stop criterion)
 # prepared with fix pour/uniform (inputs/in.pour's defaults: volfrac 0.1 at
-# 2.5 m/s; dense: volfrac 0.05; thick, the first design: volfrac 0.2 at 1 m/s) and with
+# 2.5 m/s; dense: volfrac 0.05; f075: volfrac 0.075; thick, the first design: volfrac
+# 0.2 at 1 m/s) and with
 # stock fix pour from a region above the final bed (in.pour_stock), one after
 # the other in one invocation, for each seed; prints wall times, their ratios,
 # bulk packing fraction and largest overlap of every bed, and the means over
@@ -34,6 +35,7 @@ for seed in "${seeds[@]}"; do
     d="$out/s$seed/$variant"; mkdir -p "$d"
     extra=()
     [ "$variant" = dense ] && extra=(-var pour_volfrac 0.05)
+    [ "$variant" = f075 ] && extra=(-var pour_volfrac 0.075)
     [ "$variant" = thick ] && extra=(-var pour_volfrac 0.2 -var pour_vz 1.0 -var pour_thickness 0.065)
     lmp -in in.pour "${common[@]}" "${extra[@]}" -var out "$d" > "$d/screen" 2>&1
     dump_bed "$d"
