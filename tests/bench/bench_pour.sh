@@ -1,19 +1,19 @@
 #!/usr/bin/env bash
 # Benchmark: the same bed (N, cell, contact model, timestep, stop criterion)
-# prepared with fix pour/uniform (inputs/in.pour's defaults: volfrac 0.1 at
-# 2.5 m/s; dense: volfrac 0.05; f075: volfrac 0.075; thick, the first design: volfrac
-# 0.2 at 1 m/s) and with
-# stock fix pour from a region above the final bed (in.pour_stock), one after
+# prepared with fix pour/uniform (inputs/in.pour's defaults: volfrac 0.075 at
+# 2.5 m/s; fast: volfrac 0.1, the earlier default; dense: volfrac 0.05; thick,
+# the first design: volfrac 0.2 at 1 m/s) and with stock fix pour from a
+# region above the final bed (in.pour_stock), one after
 # the other in one invocation, for each seed; prints wall times, their ratios,
 # bulk packing fraction and largest overlap of every bed, and the means over
 # the seeds (one seed's bulk packing scatters by ~0.005).
 # usage: tests/bench/bench_pour.sh [N] [WIDTH] [E]   (defaults 3000 0.08 5e6)
-#        SEEDS="1 2 3" (default "1") VARIANTS="default dense thick" (default all)
+#        SEEDS="1 2 3" (default "1") VARIANTS="default fast dense thick" (default all)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/../.." && pwd)
 . "$here/build/env.sh"
 N=${1:-3000} W=${2:-0.08} E=${3:-5e6}
-seeds=(${SEEDS:-1}) variants=(${VARIANTS:-default dense thick})
+seeds=(${SEEDS:-1}) variants=(${VARIANTS:-default fast dense thick})
 out=${BENCH_OUT:-$here/build/bench-pour-$N}
 # stock region: 10 cm tall, from 2 cm above the expected final bed (packing 0.6)
 zbed=$("$HELESHAW_PYTHON" -c "import math; r3=(3.25e-3**4-1e-3**4)/(4*2.25e-3); print($N*4/3*math.pi*r3/($W*0.053*0.6)+0.02)")
@@ -35,7 +35,7 @@ for seed in "${seeds[@]}"; do
     d="$out/s$seed/$variant"; mkdir -p "$d"
     extra=()
     [ "$variant" = dense ] && extra=(-var pour_volfrac 0.05)
-    [ "$variant" = f075 ] && extra=(-var pour_volfrac 0.075)
+    [ "$variant" = fast ] && extra=(-var pour_volfrac 0.1)
     [ "$variant" = thick ] && extra=(-var pour_volfrac 0.2 -var pour_vz 1.0 -var pour_thickness 0.065)
     lmp -in in.pour "${common[@]}" "${extra[@]}" -var out "$d" > "$d/screen" 2>&1
     dump_bed "$d"
