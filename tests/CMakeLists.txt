@@ -99,6 +99,10 @@ add_test(NAME python.analysis
 set_tests_properties(python.analysis PROPERTIES FIXTURES_REQUIRED quick_release
   ENVIRONMENT "HELESHAW_DECK_OUT=${DECK_OUT}/quick;MPLBACKEND=Agg")
 
+# the pour benchmark's bed measures on beds with known answers (pytest)
+add_test(NAME python.bed_quality
+  COMMAND ${HELESHAW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bed_quality.py)
+
 # The sweep runner with the real LAMMPS at the tiny scale (pytest)
 # the fidelity ladder's driver and report on constructed ladders
 add_test(NAME python.fidelity

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Benchmark: the same bed (N, cell, contact model, timestep, stop criterion)
-# prepared with fix pour/uniform (inputs/in.pour's defaults: volfrac 0.075 at
-# 2.5 m/s; fast: volfrac 0.1, the earlier default; dense: volfrac 0.05; thick,
-# the first design: volfrac 0.2 at 1 m/s) and with stock fix pour from a
+# prepared with fix pour/uniform (default: inputs/in.pour's defaults, volfrac
+# 0.06 at 4 m/s; f075: volfrac 0.075 at 2.5 m/s, the default of commits
+# 83e4219-a894a22; fast: 0.1 at 2.5 m/s, the default before; dense: 0.04 at
+# 4 m/s; thick, the first design: 0.2 at 1 m/s) and with stock fix pour from a
 # region above the final bed (in.pour_stock), one after
 # the other in one invocation, for each seed; prints wall times, their ratios,
-# bulk packing fraction and largest overlap of every bed, and the means over
-# the seeds (one seed's bulk packing scatters by ~0.005).
+# bulk packing fraction (bed_quality.py: scatters by ~0.001 from seed to seed at
+# N = 8000) and largest overlap of every bed, and the means over the seeds.
 # usage: tests/bench/bench_pour.sh [N] [WIDTH] [E]   (defaults 3000 0.08 5e6)
 #        SEEDS="1 2 3" (default "1") VARIANTS="default fast dense thick" (default all)
 set -euo pipefail
@@ -14,6 +15,11 @@ here=$(cd "$(dirname "$0")/../.." && pwd)
 . "$here/build/env.sh"
 N=${1:-3000} W=${2:-0.08} E=${3:-5e6}
 seeds=(${SEEDS:-1}) variants=(${VARIANTS:-default fast dense thick})
+for v in "${variants[@]}"; do
+  case "$v" in default|f075|fast|dense|thick) ;;
+    *) echo "bench_pour.sh: unknown variant '$v' (VARIANTS: default f075 fast dense thick)" >&2; exit 2 ;;
+  esac
+done
 out=${BENCH_OUT:-$here/build/bench-pour-$N}
 # stock region: 10 cm tall, from 2 cm above the expected final bed (packing 0.6)
 zbed=$("$HELESHAW_PYTHON" -c "import math; r3=(3.25e-3**4-1e-3**4)/(4*2.25e-3); print($N*4/3*math.pi*r3/($W*0.053*0.6)+0.02)")
@@ -34,8 +40,9 @@ for seed in "${seeds[@]}"; do
   for variant in "${variants[@]}"; do
     d="$out/s$seed/$variant"; mkdir -p "$d"
     extra=()
-    [ "$variant" = dense ] && extra=(-var pour_volfrac 0.05)
-    [ "$variant" = fast ] && extra=(-var pour_volfrac 0.1)
+    [ "$variant" = f075 ] && extra=(-var pour_volfrac 0.075 -var pour_vz 2.5)
+    [ "$variant" = fast ] && extra=(-var pour_volfrac 0.1 -var pour_vz 2.5)
+    [ "$variant" = dense ] && extra=(-var pour_volfrac 0.04 -var pour_vz 4.0)
     [ "$variant" = thick ] && extra=(-var pour_volfrac 0.2 -var pour_vz 1.0 -var pour_thickness 0.065)
     lmp -in in.pour "${common[@]}" "${extra[@]}" -var out "$d" > "$d/screen" 2>&1
     dump_bed "$d"
