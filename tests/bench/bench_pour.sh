@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Benchmark: the same bed (N, cell, contact model, timestep, stop criterion)
 # prepared with fix pour/uniform (default: inputs/in.pour's defaults, volfrac
-# 0.07 at 2.5 m/s; f075: volfrac 0.075 at 2.5 m/s, the default of commits
+# 0.06 at 4 m/s; f075: volfrac 0.075 at 2.5 m/s, the default of commits
 # 83e4219-a894a22; fast: 0.1 at 2.5 m/s, the default before; dense: 0.04 at
 # 4 m/s; thick, the first design: 0.2 at 1 m/s) and with stock fix pour from a
 # region above the final bed (in.pour_stock), one after
