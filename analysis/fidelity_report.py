@@ -14,7 +14,8 @@ RMSE over the common time range divided by the largest |value| of the curve
 it is compared with) of penetration z(t) and horizontal displacement x(t) against the run
 named by its `against` (default: the reference), over the time both cover;
 and, for scale, against the run "preset" (the setting changed, all else
-equal); and its cost: CPU seconds of the release's run loops (relaxation included) plus
+equal); and, if the ladder names a `second_reference` (a run), against that
+run too (two extra columns of the table); and its cost: CPU seconds of the release's run loops (relaxation included) plus
 those of the pour of its bed (from the logs: loop time x CPU use), i.e. the
 wall time of a 1-rank run on a free core, however busy the machine was.
 
@@ -167,6 +168,10 @@ def report(d, src, outdir):
         cost[n] = (cpu_seconds(where[n]), cpu_seconds(os.path.join(src, "beds", bed)))
     group = [done[n] for n in done if n == "preset" or runs[n]["axis"] == "scatter"]
     sc = scatter(group) if len(group) >= 2 else [float("nan")] * 2
+    # a second reference (the ladder's `second_reference`): every run against it too
+    second = d.get("second_reference")
+    if second is not None and second not in runs:
+        raise ValueError(f"second_reference '{second}' is not a run")
     rows, table = [], []
     ref_total = sum(cost["reference"])
     for n in done:
@@ -185,7 +190,8 @@ def report(d, src, outdir):
         table.append((n, runs[n].get("label", n) + (f" (stopped at {done[n][0][-1]:.3f} s: {stop_reason(where[n])})"
                                                      if n in stopped else ""), runs[n]["axis"], against if n != "reference" else "-",
                       meta.get("E", "?"), meta.get("dt", "?"), done[n][0][-1], cost[n][1], cost[n][0], total,
-                      ref_total / total, e[0], e[1], p[0], p[1]))
+                      ref_total / total, e[0], e[1], p[0], p[1],
+                      *(compare(done[n], done[second]) if second in done and n != second else [float("nan")] * 2)))
     os.makedirs(outdir, exist_ok=True)
     csv = os.path.join(outdir, "fidelity.csv")
     with open(csv, "w") as f:
@@ -196,13 +202,15 @@ def report(d, src, outdir):
                 f.write(",".join([r["setting"]] + [f"{r[k]:.6g}" for k in error_vs_cost.COLUMNS[1:]]) + "\n")
     md = os.path.join(outdir, "fidelity.md")
     with open(md, "w") as f:
+        extra = f" z vs {second} | x vs {second} |" if second else ""
         f.write("| run | setting | axis | against | E (Pa) | dt (s) | t_end (s) | pour (CPU s) | release (CPU s) "
-                "| total (CPU s) | reference / total | NRMSE z | NRMSE x | z vs preset | x vs preset |\n")
-        f.write("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n")
+                "| total (CPU s) | reference / total | NRMSE z | NRMSE x | z vs preset | x vs preset |" + extra + "\n")
+        f.write("| --- " * (17 if second else 15) + "|\n")
         for r in table:
             cost_cols = (f"{r[8]:.0f} | {r[9]:.0f} | {r[10]:.1f}" if r[0] not in stopped else "- | - | -")
             f.write(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]:.3g} | {r[5]:.4g} | {r[6]:.3f} | {r[7]:.0f} | "
-                    f"{cost_cols} | {num4(r[11])} | {num4(r[12])} | {num4(r[13])} | {num4(r[14])} |\n")
+                    f"{cost_cols} | {num4(r[11])} | {num4(r[12])} | {num4(r[13])} | {num4(r[14])} |"
+                    + (f" {num4(r[15])} | {num4(r[16])} |" if second else "") + "\n")
         f.write(f"\nSeed-to-seed scatter of one run ({len(group)} beds of the preset): "
                 f"z {sc[0]:.4f}, x {sc[1]:.4f}.\n")
     png = error_vs_cost.plot(error_vs_cost.read_table(csv), os.path.join(outdir, "fidelity.png"))

@@ -54,6 +54,8 @@ def load(path):
             raise ValueError(f"{path}: run {name}: axis must be one of {', '.join(AXES)}")
         if r.get("against", "reference") not in d["runs"]:
             raise ValueError(f"{path}: run {name}: against '{r['against']}' is not a run")
+    if d.get("second_reference", "reference") not in d["runs"]:
+        raise ValueError(f"{path}: second_reference '{d['second_reference']}' is not a run")
     d.setdefault("parallel", 2)
     d.setdefault("release", {})
     d["path"] = os.path.abspath(path)

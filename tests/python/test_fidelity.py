@@ -111,6 +111,24 @@ def test_report_numbers(ladder, tmp_path):
     assert os.path.getsize(png) > 0 and os.path.getsize(curves) > 0
 
 
+def test_report_against_a_second_reference(ladder, tmp_path):
+    toml, out, t, zr, xr = ladder
+    import tomllib
+    d = tomllib.loads('second_reference = "preset"\n' + toml.read_text())
+    md = fidelity_report.report(d, str(out), str(tmp_path / "rep"))[1]
+    lines = open(md).read().splitlines()
+    assert lines[0].endswith("| z vs preset | x vs preset | z vs preset | x vs preset |")
+    assert lines[1].count("---") == 17
+    ref = next(line for line in lines if line.startswith("| reference |")).split("|")
+    # the reference against the preset: z off by 1 mm, over the preset's max z
+    assert float(ref[-3]) == pytest.approx(0.001 / (zr.max() + 0.001), abs=1e-4)  # the table holds 4 digits
+    assert float(ref[-2]) == pytest.approx(0.0, abs=1e-9)
+    assert next(line for line in lines if line.startswith("| preset |")).endswith("| - | - |")
+    d["second_reference"] = "nosuchrun"
+    with pytest.raises(ValueError, match="second_reference 'nosuchrun' is not a run"):
+        fidelity_report.report(d, str(out), str(tmp_path / "rep2"))
+
+
 def test_collect_keeps_what_the_report_needs(ladder, tmp_path):
     toml, out, *_ = ladder
     import tomllib
