@@ -16,8 +16,9 @@ named by its `against` (default: the reference), over the time both cover;
 and, for scale, against the run "preset" (the setting changed, all else
 equal); and, if the ladder names a `second_reference` (a run), against that
 run too (two extra columns of the table); and its cost: CPU seconds of the
-release's run loops (relaxation included) plus those of the pour of its bed (from the logs: loop time x CPU use), i.e. the
-wall time of a 1-rank run on a free core, however busy the machine was.
+release's run loops (relaxation included) plus those of the pour of its bed
+(from the logs: loop time x CPU use), i.e. the wall time of a 1-rank run on a
+free core, however busy the machine was.
 
 A run that stopped (DIR/runs/NAME.partial with a trajectory but no summary,
 e.g. fix dem/guard) is shown up to where it stopped, with the error, and left
