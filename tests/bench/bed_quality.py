@@ -46,10 +46,11 @@ def quality(data, width, gap):
     x, y, z, r = data[:, 1], data[:, 2], data[:, 3], data[:, 4]
     top = np.percentile(z + r, 99)
     lo, hi = 0.15 * top, 0.70 * top
-    box = [[0.1 * width, 0.9 * width], [0.1 * gap, 0.9 * gap], [lo, hi]]
+    box = np.array([[0.1 * width, 0.9 * width], [0.1 * gap, 0.9 * gap], [lo, hi]])
     phi = sampled_fraction(x, y, z, r, box)
-    sel = (x > 0.1 * width) & (x < 0.9 * width) & (y > 0.1 * gap) & (y < 0.9 * gap) & (z > lo) & (z < hi)
-    phi_centres = np.sum(4.0 / 3.0 * np.pi * r[sel] ** 3) / (0.8 * width * 0.8 * gap * (hi - lo))
+    c = np.c_[x, y, z]
+    sel = np.all((c > box[:, 0]) & (c < box[:, 1]), axis=1)
+    phi_centres = np.sum(4.0 / 3.0 * np.pi * r[sel] ** 3) / np.prod(box[:, 1] - box[:, 0])
     # overlaps on a cell grid of the largest diameter
     cell = 2.0 * r.max()
     keys = np.floor(np.c_[x, y, z] / cell).astype(int)

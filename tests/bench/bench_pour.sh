@@ -15,10 +15,12 @@ here=$(cd "$(dirname "$0")/../.." && pwd)
 . "$here/build/env.sh"
 N=${1:-3000} W=${2:-0.08} E=${3:-5e6}
 seeds=(${SEEDS:-1}) variants=(${VARIANTS:-default fast dense thick})
+# each variant's in.pour settings (default: the deck's own)
+declare -A settings=([default]="" [f075]="-var pour_volfrac 0.075 -var pour_vz 2.5"
+  [fast]="-var pour_volfrac 0.1 -var pour_vz 2.5" [dense]="-var pour_volfrac 0.04 -var pour_vz 4.0"
+  [thick]="-var pour_volfrac 0.2 -var pour_vz 1.0 -var pour_thickness 0.065")
 for v in "${variants[@]}"; do
-  case "$v" in default|f075|fast|dense|thick) ;;
-    *) echo "bench_pour.sh: unknown variant '$v' (VARIANTS: default f075 fast dense thick)" >&2; exit 2 ;;
-  esac
+  [[ -v settings[$v] ]] || { echo "bench_pour.sh: unknown variant '$v' (VARIANTS: ${!settings[*]})" >&2; exit 2; }
 done
 out=${BENCH_OUT:-$here/build/bench-pour-$N}
 # stock region: 10 cm tall, from 2 cm above the expected final bed (packing 0.6)
@@ -39,11 +41,7 @@ for seed in "${seeds[@]}"; do
   rows+=("stock $seed $ts $ts $(quality "$d/bed.dump")")
   for variant in "${variants[@]}"; do
     d="$out/s$seed/$variant"; mkdir -p "$d"
-    extra=()
-    [ "$variant" = f075 ] && extra=(-var pour_volfrac 0.075 -var pour_vz 2.5)
-    [ "$variant" = fast ] && extra=(-var pour_volfrac 0.1 -var pour_vz 2.5)
-    [ "$variant" = dense ] && extra=(-var pour_volfrac 0.04 -var pour_vz 4.0)
-    [ "$variant" = thick ] && extra=(-var pour_volfrac 0.2 -var pour_vz 1.0 -var pour_thickness 0.065)
+    read -ra extra <<< "${settings[$variant]}"
     lmp -in in.pour "${common[@]}" "${extra[@]}" -var out "$d" > "$d/screen" 2>&1
     dump_bed "$d"
     rows+=("$variant $seed $(walltime "$d/bed.summary") $ts $(quality "$d/bed.dump")")
