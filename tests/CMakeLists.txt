@@ -134,6 +134,14 @@ add_test(NAME setup.wrong_checksum_is_refused
 set_tests_properties(setup.wrong_checksum_is_refused PROPERTIES
   PASS_REGULAR_EXPRESSION "LAMMPS tarball checksum mismatch.*expected sha256 3671165b")
 
+# in.pour's resume: from a restart file's path (dotted, absolute) and with
+# resume yes, the schedule going on from the step it stopped at; a bad word refused
+add_test(NAME deck.pour_resumes_from_a_file
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_resume_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
+          ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/resume)
+set_tests_properties(deck.pour_resumes_from_a_file PROPERTIES TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "^resume: ok")
+
 # The timestep override: a number replaces the rule (and a step past the
 # stability bound is warned about, by how much); a negative one is refused.
 # The tiny pour runs 2e-5 s only (a few steps), then stops unsettled.
