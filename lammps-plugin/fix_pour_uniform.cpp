@@ -106,6 +106,7 @@ FixPourUniform::FixPourUniform(LAMMPS *lmp, int narg, char **arg) :
   halted = 0;
   warned_short = warned_wait = 0;
   grav = 0.0;
+  land_steps = 1;
   nper = 0;
 }
 
@@ -143,6 +144,7 @@ void FixPourUniform::options(int narg, char **arg)
   nper_fixed = 0;
   maxattempt = 100;
   vxlo = vxhi = vylo = vyhi = vz = 0.0;
+  vz_last = 1.0;    // > 0: not given, the last batch starts at vz
   ke_stop = -1.0;
   nevery = 1000;
   column_width = vrest = -1.0;
@@ -240,6 +242,12 @@ void FixPourUniform::options(int narg, char **arg)
         error->all(FLERR, "Fix pour/uniform vel: need vxlo <= vxhi and vylo <= vyhi");
       if (vz > 0.0) error->all(FLERR, "Fix pour/uniform vel: vz must be <= 0 (downwards), got {}", vz);
       iarg += 6;
+    } else if (strcmp(kw, "vel_last") == 0) {
+      need(iarg, 1, kw);
+      vz_last = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (vz_last > 0.0)
+        error->all(FLERR, "Fix pour/uniform vel_last: vz must be <= 0 (downwards), got {}", vz_last);
+      iarg += 2;
     } else if (strcmp(kw, "ke_stop") == 0) {
       need(iarg, 1, kw);
       ke_stop = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
@@ -272,6 +280,7 @@ void FixPourUniform::options(int narg, char **arg)
   if (dlo < 0.0) error->all(FLERR, "Fix pour/uniform requires keyword density rho [rho_hi]");
   if (!idregion) error->all(FLERR, "Fix pour/uniform requires keyword region ID (a block)");
 
+  if (vz_last > 0.0) vz_last = vz;
   if (gap < 0.0) gap = 2.0 * rhi;
   if (thickness < 0.0) thickness = 8.0 * rhi;
   if (thickness < 2.0 * rhi)
@@ -350,15 +359,18 @@ void FixPourUniform::init()
                    "fix pour/uniform: {} grains, {} per batch every {} steps, zone {} above the "
                    "surface, {} thick, free surface now {}\n",
                    ntotal, nper, period_steps, gap, thickness, surface);
+  if (vz_last != vz && comm->me == 0)
+    utils::logmesg(lmp, "fix pour/uniform: the last batch starts at vz {} and lands in {} steps\n",
+                   vz_last, land_steps);
 }
 
 /* ---------------------------------------------------------------------- */
 
-bigint FixPourUniform::default_period_steps()
+bigint FixPourUniform::fall_steps(double vz0)
 {
   // time for a grain released at the zone top to fall to the surface:
-  // thickness + gap = v0 t + g t^2 / 2 with v0 = -vz >= 0
-  const double v0 = -vz;
+  // thickness + gap = v0 t + g t^2 / 2 with v0 = -vz0 >= 0
+  const double v0 = -vz0;
   const double h = thickness + gap;
   const double t = (-v0 + sqrt(v0 * v0 + 2.0 * grav * h)) / grav;
   return std::max<bigint>(1, static_cast<bigint>(ceil(t / update->dt)));
@@ -369,7 +381,11 @@ void FixPourUniform::reset_dt()
   if (period_style == PERIOD_TIME)
     period_steps = std::max<bigint>(1, static_cast<bigint>(period_time / update->dt + 0.5));
   else if (period_style == PERIOD_FALL && grav > 0.0)
-    period_steps = default_period_steps();
+    period_steps = fall_steps(vz);
+  // the stop criterion waits for the last batch to land: a period, or its fall
+  // if it starts slower (vel_last)
+  land_steps = (vz_last != vz && grav > 0.0) ? std::max(period_steps, fall_steps(vz_last))
+                                             : period_steps;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -448,7 +464,7 @@ void FixPourUniform::update_surface()
   const double vrest2 = vrest * vrest;
   // the batch in flight starts at rest in the zone: it is no part of the bed
   // until it has had a batch period to land
-  const bool in_flight = last_batch >= 0 && update->ntimestep - last_batch < period_steps;
+  const bool in_flight = last_batch >= 0 && update->ntimestep - last_batch < flight_steps();
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     if (in_flight && tag[i] > batch_tag0) continue;
@@ -546,6 +562,9 @@ void FixPourUniform::insert_batch()
   atom->avec->clear_bonus();
 
   const int nnew = static_cast<int>(std::min<bigint>(nper, ntotal - ninserted));
+  // the batch that brings the last grains may start slower (vel_last): fewer
+  // grains then roll on the finished surface, which is what the stop waits for
+  const double vz_batch = (ninserted + nnew >= ntotal) ? vz_last : vz;
   const double zlo = zone_bottom(), zhi = zlo + thickness;
 
   std::vector<double> near;
@@ -593,7 +612,7 @@ void FixPourUniform::insert_batch()
       atom->image[n] = ((imageint) IMGMAX << IMG2BITS) | ((imageint) IMGMAX << IMGBITS) | IMGMAX;
       atom->v[n][0] = vx;
       atom->v[n][1] = vy;
-      atom->v[n][2] = vz;
+      atom->v[n][2] = vz_batch;
       atom->radius[n] = r;
       atom->rmass[n] = MY_4PI3 * r * r * r * rho;
       modify->create_attribute(n);
@@ -660,7 +679,7 @@ void FixPourUniform::check_state()
   if (ke_stop < 0.0 || done || ninserted < ntotal) return;
   // the last batch must have had a batch period to land: it is at rest
   // (KE = 0) the moment it is inserted
-  if (update->ntimestep - last_batch < period_steps) return;
+  if (update->ntimestep - last_batch < land_steps) return;
   if (ke_last < ke_stop) {
     done = 1;
     halted = 1;

@@ -50,6 +50,8 @@ class FixPourUniform : public Fix {
   int nper_fixed;                            // batch size by count (0: by volfrac)
   int maxattempt;
   double vxlo, vxhi, vylo, vyhi, vz;
+  double vz_last;                            // the last batch's vz (default: vz)
+  bigint land_steps;                         // the last batch's time to land
   double ke_stop;                            // <0: no stop criterion
   double column_width, vrest;                // free-surface estimate
   int maxfail;                               // empty batches in a row before an error
@@ -79,7 +81,8 @@ class FixPourUniform : public Fix {
   void insert_batch();
   double kinetic_energy();
   void gather_near(double zlo, double zhi, double reach, std::vector<double> &near);
-  bigint default_period_steps();
+  bigint fall_steps(double vz0);
+  bigint flight_steps() const { return ninserted < ntotal ? period_steps : land_steps; }
 };
 
 }    // namespace LAMMPS_NS

@@ -216,6 +216,30 @@ TEST_F(PourTest, ThresholdMetBeforeAllGrainsAreInDoesNotStop)
   EXPECT_GE(evaluate("step"), 15001.0 + 5000.0);
 }
 
+// vel_last: the batch that brings the last grains starts at its own speed, the
+// others at vel's; the stop waits for that batch's fall (here longer than the
+// batch period), then fires on the first check
+TEST_F(PourTest, LastBatchStartsAtVelLastAndTheStopWaitsForItsFall)
+{
+  cell();
+  pour("150", "count 50 every 10000 clear no vel 0 0 0 0 -2 vel_last -0.5 ke_stop 1e3 check 100");
+  cmd("run 1");    // the first batch, at step 1, after one step of gravity (2e-5 m/s)
+  auto v = gather("v", 3);
+  ASSERT_EQ(v.size(), 3u * 50);
+  for (size_t i = 0; i < 50; i++) EXPECT_NEAR(v[3 * i + 2], -2.0, 1e-4) << "grain " << i + 1;
+  cmd("run 20000");    // batches at steps 10001 and 20001: the third is the last
+  v = gather("v", 3);
+  ASSERT_EQ(v.size(), 3u * 150);
+  for (size_t i = 100; i < 150; i++) EXPECT_NEAR(v[3 * i + 2], -0.5, 1e-4) << "grain " << i + 1;
+  // fall of the zone top to the surface, thickness 8 rhi + gap 2 rhi, from 0.5 m/s
+  const double h = 10.0 * RHI, t = (-0.5 + std::sqrt(0.25 + 2.0 * 9.81 * h)) / 9.81;
+  const double land = 20001.0 + std::ceil(t / DT);
+  cmd("run 100000");
+  EXPECT_EQ(f_pour(6), 1.0);
+  EXPECT_GE(evaluate("step"), land);
+  EXPECT_LT(evaluate("step"), land + 100.0 + 1.0);    // the first check step after it
+}
+
 TEST_F(PourTest, RestartContinuesTheSchedule)
 {
   const std::string file = scratch() + "pour_uniform_restart.bin";
@@ -310,6 +334,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"10 1 7 radius 0.001 0.002 density 14 region zone gap -1", "gap must be >= 0"},
         BadInput{"10 1 7 radius 0.001 0.002 density 14 region zone ke_stop 0", "ke_stop must be > 0"},
         BadInput{"10 1 7 radius 0.001 0.002 density 14 region zone vel 0 0 0 0 1", "vz must be <= 0"},
+        BadInput{"10 1 7 radius 0.001 0.002 density 14 region zone vel_last 0.5", "vel_last: vz must be <= 0"},
         BadInput{"10 1 7 radius 0.001 0.002 density 14 region zone every 0", "every must be >= 1"},
         BadInput{"10 1 7 radius 0.001 0.002 density 14 region zone check 0", "check must be >= 1"},
         BadInput{"10 1 7 radius 0.001 0.002 density 14 region zone bogus 1", "Unknown fix pour/uniform keyword: bogus"},
