@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Benchmark: the same bed (N, cell, contact model, timestep, stop criterion)
 # prepared with fix pour/uniform (default: inputs/in.pour's defaults, volfrac
-# 0.06 at 4 m/s; f075: volfrac 0.075 at 2.5 m/s, the default of commits
+# 0.06 at 4 m/s, the last batch at 2 m/s; nolast: the same with the last batch
+# at 4 m/s, the default of commits 1c6245d-9b465c2; f075: volfrac 0.075 at 2.5 m/s, the default of commits
 # 83e4219-a894a22; fast: 0.1 at 2.5 m/s, the default before; dense: 0.04 at
 # 4 m/s; thick, the first design: 0.2 at 1 m/s) and with stock fix pour from a
 # region above the final bed (in.pour_stock), one after
@@ -9,16 +10,20 @@
 # bulk packing fraction (bed_quality.py: scatters by ~0.001 from seed to seed at
 # N = 8000) and largest overlap of every bed, and the means over the seeds.
 # usage: tests/bench/bench_pour.sh [N] [WIDTH] [E]   (defaults 3000 0.08 5e6)
-#        SEEDS="1 2 3" (default "1") VARIANTS="default fast dense thick" (default all)
+#        SEEDS="1 2 3" (default "1") VARIANTS: names from the settings table
+#        below (default "default fast dense thick")
 set -euo pipefail
 here=$(cd "$(dirname "$0")/../.." && pwd)
 . "$here/build/env.sh"
 N=${1:-3000} W=${2:-0.08} E=${3:-5e6}
 seeds=(${SEEDS:-1}) variants=(${VARIANTS:-default fast dense thick})
 # each variant's in.pour settings (default: the deck's own)
-declare -A settings=([default]="" [f075]="-var pour_volfrac 0.075 -var pour_vz 2.5"
-  [fast]="-var pour_volfrac 0.1 -var pour_vz 2.5" [dense]="-var pour_volfrac 0.04 -var pour_vz 4.0"
-  [thick]="-var pour_volfrac 0.2 -var pour_vz 1.0 -var pour_thickness 0.065")
+# (the last batch as fast as the others, except in default: vel_last)
+declare -A settings=([default]="" [nolast]="-var pour_vz_last 4.0"
+  [f075]="-var pour_volfrac 0.075 -var pour_vz 2.5 -var pour_vz_last 2.5"
+  [fast]="-var pour_volfrac 0.1 -var pour_vz 2.5 -var pour_vz_last 2.5"
+  [dense]="-var pour_volfrac 0.04 -var pour_vz 4.0 -var pour_vz_last 4.0"
+  [thick]="-var pour_volfrac 0.2 -var pour_vz 1.0 -var pour_vz_last 1.0 -var pour_thickness 0.065")
 for v in "${variants[@]}"; do
   [[ -v settings[$v] ]] || { echo "bench_pour.sh: unknown variant '$v' (VARIANTS: ${!settings[*]})" >&2; exit 2; }
 done
