@@ -14,8 +14,8 @@ RMSE over the common time range divided by the largest |value| of the curve
 it is compared with) of penetration z(t) and horizontal displacement x(t) against the run
 named by its `against` (default: the reference), over the time both cover;
 and, for scale, against the run "preset" (the setting changed, all else
-equal); and, if the ladder names a `second_reference` (a run), against that
-run too (two extra columns of the table); and its cost: CPU seconds of the
+equal); and against every run the ladder lists in `other_references` (two
+extra columns of the table for each); and its cost: CPU seconds of the
 release's run loops (relaxation included) plus those of the pour of its bed
 (from the logs: loop time x CPU use), i.e. the wall time of a 1-rank run on a
 free core, however busy the machine was.
@@ -28,6 +28,8 @@ The seed-to-seed scatter: the runs of axis "scatter" and the run "preset" are
 one setting on different beds; at every time the sample standard deviation
 of their curves, RMS over time, over the largest |value| of their mean. It is
 the scatter of one run; a mean over n seeds scatters sqrt(n) times less.
+Runs of axis "scatter" and "check" (a rung repeated on another bed) are in the
+table but not in the error-against-cost plot: their error is not a setting's.
 
 Writes OUTDIR/fidelity.csv (analysis/error_vs_cost.py's columns),
 OUTDIR/fidelity.md (the table), OUTDIR/fidelity.png (error against cost,
@@ -148,6 +150,16 @@ def collect(d, src, dest):
         shutil.copy2(os.path.join(src, "manifest.json"), os.path.join(dest, "manifest.json"))
 
 
+def other_references(d):
+    """The ladder's `other_references`: names of runs (a list, or one name)."""
+    others = d.get("other_references", [])
+    others = [others] if isinstance(others, str) else list(others)
+    for o in others:
+        if o not in d["runs"]:
+            raise ValueError(f"other_references: '{o}' is not a run")
+    return others
+
+
 def report(d, src, outdir):
     runs, done, stopped, where = d["runs"], {}, set(), {}
     for n in runs:
@@ -169,10 +181,8 @@ def report(d, src, outdir):
         cost[n] = (cpu_seconds(where[n]), cpu_seconds(os.path.join(src, "beds", bed)))
     group = [done[n] for n in done if n == "preset" or runs[n]["axis"] == "scatter"]
     sc = scatter(group) if len(group) >= 2 else [float("nan")] * 2
-    # a second reference (the ladder's `second_reference`): every run against it too
-    second = d.get("second_reference")
-    if second is not None and second not in runs:
-        raise ValueError(f"second_reference '{second}' is not a run")
+    # other references (the ladder's `other_references`): every run against each too
+    others = other_references(d)
     rows, table = [], []
     ref_total = sum(cost["reference"])
     for n in done:
@@ -192,26 +202,27 @@ def report(d, src, outdir):
                                                      if n in stopped else ""), runs[n]["axis"], against if n != "reference" else "-",
                       meta.get("E", "?"), meta.get("dt", "?"), done[n][0][-1], cost[n][1], cost[n][0], total,
                       ref_total / total, e[0], e[1], p[0], p[1],
-                      *(compare(done[n], done[second]) if second in done and n != second else [float("nan")] * 2)))
+                      *[v for o in others
+                        for v in (compare(done[n], done[o]) if o in done and n != o else [float("nan")] * 2)]))
     os.makedirs(outdir, exist_ok=True)
     csv = os.path.join(outdir, "fidelity.csv")
     with open(csv, "w") as f:
         f.write(",".join(error_vs_cost.COLUMNS) + "\n")
         for r in rows:
-            if r["setting"] == "reference" or (np.isfinite(r["nrmse_z"]) and runs[r["setting"]]["axis"] != "scatter"
+            if r["setting"] == "reference" or (np.isfinite(r["nrmse_z"]) and runs[r["setting"]]["axis"] not in ("scatter", "check")
                                                 and r["setting"] not in stopped):
                 f.write(",".join([r["setting"]] + [f"{r[k]:.6g}" for k in error_vs_cost.COLUMNS[1:]]) + "\n")
     md = os.path.join(outdir, "fidelity.md")
     with open(md, "w") as f:
-        extra = f" z vs {second} | x vs {second} |" if second else ""
+        extra = "".join(f" z vs {o} | x vs {o} |" for o in others)
         f.write("| run | setting | axis | against | E (Pa) | dt (s) | t_end (s) | pour (CPU s) | release (CPU s) "
                 "| total (CPU s) | reference / total | NRMSE z | NRMSE x | z vs preset | x vs preset |" + extra + "\n")
-        f.write("| --- " * (17 if second else 15) + "|\n")
+        f.write("| --- " * (15 + 2 * len(others)) + "|\n")
         for r in table:
             cost_cols = (f"{r[8]:.0f} | {r[9]:.0f} | {r[10]:.1f}" if r[0] not in stopped else "- | - | -")
             f.write(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]:.3g} | {r[5]:.4g} | {r[6]:.3f} | {r[7]:.0f} | "
                     f"{cost_cols} | {num4(r[11])} | {num4(r[12])} | {num4(r[13])} | {num4(r[14])} |"
-                    + (f" {num4(r[15])} | {num4(r[16])} |" if second else "") + "\n")
+                    + "".join(f" {num4(v)} |" for v in r[15:]) + "\n")
         f.write(f"\nSeed-to-seed scatter of one run ({len(group)} beds of the preset): "
                 f"z {sc[0]:.4f}, x {sc[1]:.4f}.\n")
     png = error_vs_cost.plot(error_vs_cost.read_table(csv), os.path.join(outdir, "fidelity.png"))

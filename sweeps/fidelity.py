@@ -36,7 +36,9 @@ sys.path.insert(0, HERE)
 from sweep import bed_valid, git_commit, last_error, lmp_vars, run_valid  # noqa: E402
 
 META = ("bed", "axis", "label", "against")
-AXES = ("reference", "E", "safety", "bed", "width", "body", "scatter", "roundoff")
+# check: a run that repeats a rung on another bed (in the table, not in the
+# error-against-cost plot, since its error is not a setting's)
+AXES = ("reference", "E", "safety", "bed", "width", "body", "scatter", "roundoff", "check")
 
 
 def load(path):
@@ -54,8 +56,10 @@ def load(path):
             raise ValueError(f"{path}: run {name}: axis must be one of {', '.join(AXES)}")
         if r.get("against", "reference") not in d["runs"]:
             raise ValueError(f"{path}: run {name}: against '{r['against']}' is not a run")
-    if d.get("second_reference", "reference") not in d["runs"]:
-        raise ValueError(f"{path}: second_reference '{d['second_reference']}' is not a run")
+    others = d.get("other_references", [])
+    for o in [others] if isinstance(others, str) else others:
+        if o not in d["runs"]:
+            raise ValueError(f"{path}: other_references: '{o}' is not a run")
     d.setdefault("parallel", 2)
     d.setdefault("release", {})
     d["path"] = os.path.abspath(path)

@@ -111,10 +111,10 @@ def test_report_numbers(ladder, tmp_path):
     assert os.path.getsize(png) > 0 and os.path.getsize(curves) > 0
 
 
-def test_report_against_a_second_reference(ladder, tmp_path):
+def test_report_against_other_references(ladder, tmp_path):
     toml, out, t, zr, xr = ladder
     import tomllib
-    d = tomllib.loads('second_reference = "preset"\n' + toml.read_text())
+    d = tomllib.loads('other_references = "preset"\n' + toml.read_text())
     md = fidelity_report.report(d, str(out), str(tmp_path / "rep"))[1]
     lines = open(md).read().splitlines()
     assert lines[0].endswith("| z vs preset | x vs preset | z vs preset | x vs preset |")
@@ -124,8 +124,16 @@ def test_report_against_a_second_reference(ladder, tmp_path):
     assert float(ref[-3]) == pytest.approx(0.001 / (zr.max() + 0.001), abs=1e-4)  # the table holds 4 digits
     assert float(ref[-2]) == pytest.approx(0.0, abs=1e-9)
     assert next(line for line in lines if line.startswith("| preset |")).endswith("| - | - |")
-    d["second_reference"] = "nosuchrun"
-    with pytest.raises(ValueError, match="second_reference 'nosuchrun' is not a run"):
+    # two of them: two pairs of columns, in the order given
+    d["other_references"] = ["preset", "reference"]
+    lines = open(fidelity_report.report(d, str(out), str(tmp_path / "rep3"))[1]).read().splitlines()
+    assert lines[0].endswith("| z vs preset | x vs preset | z vs reference | x vs reference |")
+    assert lines[1].count("---") == 19
+    ref = next(line for line in lines if line.startswith("| reference |")).split("|")
+    assert ref[-3:-1] == [" - ", " - "]    # the reference against itself: none
+    assert float(ref[-5]) == pytest.approx(0.001 / (zr.max() + 0.001), abs=1e-4)
+    d["other_references"] = ["preset", "nosuchrun"]
+    with pytest.raises(ValueError, match="other_references: 'nosuchrun' is not a run"):
         fidelity_report.report(d, str(out), str(tmp_path / "rep2"))
 
 
