@@ -49,6 +49,9 @@ sys.path.insert(0, HERE)
 import error_vs_cost  # noqa: E402
 import readers  # noqa: E402
 from published import nrmse  # noqa: E402
+# the ladder's definition is the driver's (sweeps/fidelity.py): its checks too
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "sweeps"))
+from fidelity import other_references  # noqa: E402
 
 import matplotlib  # noqa: E402
 
@@ -148,16 +151,6 @@ def collect(d, src, dest):
                         dst.writelines(line for line in src_f if KEEP.match(line))
     if os.path.exists(os.path.join(src, "manifest.json")):
         shutil.copy2(os.path.join(src, "manifest.json"), os.path.join(dest, "manifest.json"))
-
-
-def other_references(d):
-    """The ladder's `other_references`: names of runs (a list, or one name)."""
-    others = d.get("other_references", [])
-    others = [others] if isinstance(others, str) else list(others)
-    for o in others:
-        if o not in d["runs"]:
-            raise ValueError(f"other_references: '{o}' is not a run")
-    return others
 
 
 def report(d, src, outdir):

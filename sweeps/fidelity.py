@@ -41,6 +41,16 @@ META = ("bed", "axis", "label", "against")
 AXES = ("reference", "E", "safety", "bed", "width", "body", "scatter", "roundoff", "check")
 
 
+def other_references(d, where=""):
+    """The ladder's `other_references`: names of runs (a list, or one name), checked."""
+    others = d.get("other_references", [])
+    others = [others] if isinstance(others, str) else list(others)
+    for o in others:
+        if o not in d["runs"]:
+            raise ValueError(f"{where}other_references: '{o}' is not a run")
+    return others
+
+
 def load(path):
     with open(path, "rb") as f:
         d = tomllib.load(f)
@@ -56,10 +66,7 @@ def load(path):
             raise ValueError(f"{path}: run {name}: axis must be one of {', '.join(AXES)}")
         if r.get("against", "reference") not in d["runs"]:
             raise ValueError(f"{path}: run {name}: against '{r['against']}' is not a run")
-    others = d.get("other_references", [])
-    for o in [others] if isinstance(others, str) else others:
-        if o not in d["runs"]:
-            raise ValueError(f"{path}: other_references: '{o}' is not a run")
+    other_references(d, f"{path}: ")
     d.setdefault("parallel", 2)
     d.setdefault("release", {})
     d["path"] = os.path.abspath(path)
