@@ -11,9 +11,9 @@ bed, width, body, scatter, roundoff: the same run on another commit), an
 optional `label` and `against` (the run it is compared with; default
 "reference") and in.release variables.
 
-Each job is one 1-rank `lmp` process, PARALLEL at a time. A release starts once
-its bed exists; ready releases go first, in the file's order (put the longest
-first), beds when no release is ready. Resume as in sweep.py: a job works in
+Each job is one 1-rank `lmp` process, PARALLEL at a time, in the file's order
+of runs (put the longest first): a release starts once its bed exists, and a
+bed starts when the first run still waiting for it comes up in that order. Resume as in sweep.py: a job works in
 DIR/beds/NAME.partial or DIR/runs/NAME.partial and is renamed once its outputs
 read as valid; rerunning skips finished jobs and redoes partial ones. Failed
 jobs are reported with their log's error line and do not stop the others.
@@ -155,6 +155,20 @@ class Ladder:
         runs = [r for r in self.d["runs"] if not run_valid(self.run_dir(r))]
         return beds, runs
 
+    def next_job(self, runs, beds, busy_beds):
+        """The job to start next, ("run", name) or ("bed", name), or None.
+
+        Runs in the file's order: the first whose bed exists starts, unless a
+        run listed before it waits for a bed that nobody is pouring yet, which
+        then starts first (a long run listed first gets its bed first)."""
+        for r in runs:
+            bed = self.d["runs"][r]["bed"]
+            if bed_valid(self.bed_dir(bed)):
+                return ("run", r)
+            if bed in beds and bed not in busy_beds:
+                return ("bed", bed)
+        return None
+
     def dry_run(self):
         beds, runs = self.pending()
         for b in beds:
@@ -184,16 +198,17 @@ class Ladder:
         while beds or runs or running:
             busy_beds = {k for (kind, k) in running.values() if kind == "bed"}
             while len(running) < self.parallel:
-                ready = [r for r in runs if bed_valid(self.bed_dir(self.d["runs"][r]["bed"]))]
-                if ready:
-                    kind, name = "run", ready[0]
+                job = self.next_job(runs, beds, busy_beds)
+                if job is None:
+                    break
+                kind, name = job
+                if kind == "run":
                     runs.remove(name)
                     final, cmd = self.run_dir(name), self.run_command
-                elif [b for b in beds if b not in busy_beds]:
-                    kind, name = "bed", beds.pop(0)
-                    final, cmd = self.bed_dir(name), self.bed_command
                 else:
-                    break
+                    beds.remove(name)
+                    busy_beds.add(name)
+                    final, cmd = self.bed_dir(name), self.bed_command
                 work = final + ".partial"
                 shutil.rmtree(work, ignore_errors=True)
                 os.makedirs(work)
