@@ -209,3 +209,20 @@ def test_a_job_done_on_rerun_loses_its_earlier_error(tmp_path):
     lad.record("run/a", status="done", wall_s=2.0)
     again = fidelity.Ladder(d, tmp_path)    # as read back by the next invocation
     assert again.manifest["jobs"]["run/a"] == {"status": "done", "wall_s": 2.0}
+
+
+def test_jobs_start_in_the_files_order_of_runs(tmp_path):
+    # runs in the file's order: a long run listed first gets its bed poured
+    # before shorter runs on existing beds take the slots (issue 5: the 5 GPa bed)
+    d = {"name": "t", "path": "t.toml", "parallel": 2,
+         "runs": {"long": {"bed": "new"}, "quick": {"bed": "old"}, "later": {"bed": "new2"}}}
+    write_bed(tmp_path / "beds" / "old")
+    lad = fidelity.Ladder(d, tmp_path)
+    runs, beds = ["long", "quick", "later"], ["new", "new2"]
+    assert lad.next_job(runs, beds, set()) == ("bed", "new")
+    # "new" being poured: the next run whose bed exists
+    assert lad.next_job(runs, ["new2"], {"new"}) == ("run", "quick")
+    assert lad.next_job(["long", "later"], ["new2"], {"new"}) == ("bed", "new2")
+    assert lad.next_job(["long", "later"], [], {"new", "new2"}) is None
+    write_bed(tmp_path / "beds" / "new")
+    assert lad.next_job(["long", "later"], [], {"new2"}) == ("run", "long")
