@@ -31,6 +31,10 @@ the scatter of one run; a mean over n seeds scatters sqrt(n) times less.
 Runs of axis "scatter" and "check" (a rung repeated on another bed) are in the
 table but not in the error-against-cost plot: their error is not a setting's.
 
+The target (issue 5): for the reference and each of `other_references`, the
+settings within 0.03 of it on both curves, with how many times less CPU time
+they cost, and whether one does so at 20x or more.
+
 Writes OUTDIR/fidelity.csv (analysis/error_vs_cost.py's columns),
 OUTDIR/fidelity.md (the table), OUTDIR/fidelity.png (error against cost,
 log-log) and OUTDIR/fidelity_curves.png (the curves).
@@ -58,6 +62,9 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+# issue 5's target: a preset within this NRMSE of the reference on both curves
+# (below the paper's own simulation-experiment error), at this many times less run time
+TARGET_NRMSE, TARGET_SPEEDUP = 0.03, 20.0
 RAW = ("trajectory.dat", "release.summary", "bed.summary", "bed.params.in")
 LOGS = ("log.pour", "log.release")
 # the lines of a log the report and a reader need (collect keeps only these)
@@ -127,6 +134,28 @@ def stop_reason(job_dir):
         except OSError:
             pass
     return "no error line"
+
+
+def target(runs, done, cost, stopped, yardsticks):
+    """Issue 5's target against each yardstick: the settings within TARGET_NRMSE
+    of it on both curves, cheapest first, with how many times less CPU time
+    they take; markdown. A candidate is a setting run as long as the yardstick
+    (not a stopped run, nor a repeat on another bed: axes scatter and check)."""
+    out = [f"\nTarget: within {TARGET_NRMSE} on both curves at {TARGET_SPEEDUP:g}x less CPU time (pour and release).\n"]
+    for y in yardsticks:
+        ty, ycost = done[y][0][-1], sum(cost[y])
+        fits = []
+        for n in done:
+            if n == y or n in stopped or runs[n]["axis"] in ("scatter", "check") or done[n][0][-1] < ty - 0.005:
+                continue
+            ez, ex = compare(done[n], done[y])
+            if ez <= TARGET_NRMSE and ex <= TARGET_NRMSE:
+                fits.append((ycost / sum(cost[n]), n, ez, ex))
+        fits.sort(reverse=True)
+        met = [f for f in fits if f[0] >= TARGET_SPEEDUP]
+        within = ", ".join(f"`{n}` {r:.1f}x (z {ez:.4f}, x {ex:.4f})" for r, n, ez, ex in fits) or "none"
+        out.append(f"- against `{y}` ({ycost:.0f} CPU s): {'met' if met else 'not met'}; within {TARGET_NRMSE}: {within}\n")
+    return "".join(out)
 
 
 def num4(v):
@@ -218,6 +247,7 @@ def report(d, src, outdir):
                     + "".join(f" {num4(v)} |" for v in r[15:]) + "\n")
         f.write(f"\nSeed-to-seed scatter of one run ({len(group)} beds of the preset): "
                 f"z {sc[0]:.4f}, x {sc[1]:.4f}.\n")
+        f.write(target(runs, done, cost, stopped, ["reference"] + [o for o in others if o in done]))
     png = error_vs_cost.plot(error_vs_cost.read_table(csv), os.path.join(outdir, "fidelity.png"))
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
     for n, (t, z, x, _) in done.items():

@@ -226,3 +226,27 @@ def test_jobs_start_in_the_files_order_of_runs(tmp_path):
     assert lad.next_job(["long", "later"], [], {"new", "new2"}) is None
     write_bed(tmp_path / "beds" / "new")
     assert lad.next_job(["long", "later"], [], {"new2"}) == ("run", "long")
+
+
+def test_report_states_the_target_against_each_yardstick(ladder, tmp_path):
+    toml, out, t, zr, xr = ladder
+    import tomllib
+    d = tomllib.loads('other_references = "preset"\n' + toml.read_text())
+    # the preset made 20x cheaper than the reference: release 10 x 1.0 + 100 x 0.01 = 11
+    # CPU s and its own bed of 2 CPU s (200 x 2 ranks x 0.005), against 260 CPU s
+    d["runs"]["preset"]["bed"] = "b3"
+    write_bed(out / "beds" / "b3", loop=200.0 * 0.01)
+    write_run(out / "runs" / "preset", t, zr + 0.001, xr, loop=100.0, cpu=1.0)
+    lines = open(fidelity_report.report(d, str(out), str(tmp_path / "rep"))[1]).read().splitlines()
+    start = lines.index(next(line for line in lines if line.startswith("Target:")))
+    ref, pre = lines[start + 1], lines[start + 2]
+    # z off by 1 mm: 0.001 / max z = 0.022 <= 0.03, x equal; 260 / 13 = 20x: met
+    assert ref.startswith("- against `reference` (260 CPU s): met; within 0.03: `preset` 20.0x (z 0.0222, x 0.0000)")
+    # the short run (0.05 s) and the scatter run are no candidates; seen from the
+    # preset, the reference is within 0.03 but costs 20x more
+    assert "short" not in ref and "seed2" not in ref
+    assert pre.startswith("- against `preset` (13 CPU s): not met; within 0.03: `reference` 0.1x")
+    # x off by more than 0.03: not within
+    write_run(out / "runs" / "preset", t, zr, xr + 0.1 * xr.max(), loop=100.0, cpu=1.0)
+    lines = open(fidelity_report.report(d, str(out), str(tmp_path / "rep2"))[1]).read().splitlines()
+    assert "- against `reference` (260 CPU s): not met; within 0.03: none" in lines
