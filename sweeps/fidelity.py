@@ -7,7 +7,8 @@ usage:
 LADDER.toml (sweeps/fidelity.toml) holds `scale`, `parallel`, a [release] table
 of variables common to every release, [beds.NAME] tables of in.pour variables
 and [runs.NAME] tables naming their `bed`, their `axis` (reference, E, safety,
-bed, width, body, scatter, roundoff: the same run on another commit), an
+bed, width, count (grains in the same cell), body, scatter, roundoff: the same
+run on another commit, check: a rung repeated on another bed), an
 optional `label` and `against` (the run it is compared with; default
 "reference") and in.release variables.
 
@@ -38,7 +39,7 @@ from sweep import bed_valid, git_commit, last_error, lmp_vars, run_valid  # noqa
 META = ("bed", "axis", "label", "against")
 # check: a run that repeats a rung on another bed (in the table, not in the
 # error-against-cost plot, since its error is not a setting's)
-AXES = ("reference", "E", "safety", "bed", "width", "body", "scatter", "roundoff", "check")
+AXES = ("reference", "E", "safety", "bed", "width", "count", "body", "scatter", "roundoff", "check")
 
 
 def other_references(d, where=""):
