@@ -13,7 +13,9 @@
    step, and the extended-particle pass is folded into the same loop. The
    arithmetic is fix rigid's, operation for operation (compiled without
    floating-point contraction), so positions, velocities, forces and torques
-   are bitwise those of fix rigid single (tests/test_rigid_single.cpp).
+   are bitwise those of fix rigid single (tests/test_rigid_single.cpp),
+   with one correction: with the gravity keyword, a run's first step also
+   feels the body's weight (setup(), below), which fix rigid leaves out.
 
    The specialised loops apply to 3d orthogonal boxes whose atoms are
    spheres or points (atom_style sphere); on steps that tally the virial,
@@ -101,6 +103,24 @@ void FixRigidSingle::list_members()
     if (body[i] >= 0) members.push_back(i);
   members_nlocal = atom->nlocal;
   members_step = built;
+}
+
+/* ----------------------------------------------------------------------
+   fix rigid's setup sums the atoms' forces into fcm but leaves out the
+   gravity keyword's weight, which compute_forces_and_torques adds on every
+   later step: each run would start with half a step of weight missing
+   (g dt/2 in vcm), and a run resumed from a restart file, or split in two,
+   would differ from one run through. Add it here, as those steps do.
+------------------------------------------------------------------------- */
+
+void FixRigidSingle::setup(int vflag)
+{
+  FixRigid::setup(vflag);
+  if (id_gravity) {
+    fcm[0][0] += gvec[0] * masstotal[0];
+    fcm[0][1] += gvec[1] * masstotal[0];
+    fcm[0][2] += gvec[2] * masstotal[0];
+  }
 }
 
 /* ----------------------------------------------------------------------

@@ -24,6 +24,7 @@ class FixRigidSingle : public FixRigid {
   FixRigidSingle(class LAMMPS *, int, char **);
 
   void init() override;
+  void setup(int) override;
   void initial_integrate(int) override;
   void final_integrate() override;
   void *extract(const char *, int &) override;

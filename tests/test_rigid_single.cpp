@@ -15,6 +15,11 @@
 // atoms' image flags differ from the centre's), gravity on the body's
 // centre (fix rigid's gravity keyword), the virial tallied on some steps
 // (fix rigid's own loops run then), a restart, 2 ranks (mpi2.rigid_single).
+//
+// One deliberate difference: fix rigid's setup() leaves the gravity keyword's
+// weight out of the first half step of every run; rigid/single puts it in
+// (SplitRunKeepsTheWeight). The gravity variant therefore runs in one piece,
+// its gravity switched on after step 0, where the two agree bitwise.
 
 #include "lammps_fixture.h"
 
@@ -61,7 +66,9 @@ class RigidSingleTest : public LammpsTest {
           "group body type 2", "set type 2 diameter 0.001",
           "set type 2 density 3000",
           std::string("velocity body set ") + (v.periodic ? "1.0" : "0.2") + " 0.05 -2.0 units box",
-          std::string("fix g ") + (v.gravity_com ? "grains" : "all") + " gravity 9.81 vector 0 0 -1",
+          // gravity at the centre: none at step 0, the only setup (see above)
+          "variable gmag equal 9.81*(step>0)",
+          std::string("fix g ") + (v.gravity_com ? "grains gravity v_gmag" : "all gravity 9.81") + " vector 0 0 -1",
           "fix floor all wall/gran granular " + CONTACT + " zplane 0 NULL",
           "fix plates all wall/gran granular " + CONTACT + " yplane 0 0.012"});
     if (!v.periodic) cmd("fix sides all wall/gran granular " + CONTACT + " xplane 0 0.03");
@@ -90,7 +97,8 @@ class RigidSingleTest : public LammpsTest {
 
 class RigidSingleVariants : public RigidSingleTest, public ::testing::WithParamInterface<Variant> {};
 
-// 3000 steps in runs of 300: the body lands, tumbles and pushes grains
+// 3000 steps in runs of 300 (the gravity variant: in one run): the body
+// lands, tumbles and pushes grains
 TEST_P(RigidSingleVariants, SameAsFixRigidSingle)
 {
   const Variant v = GetParam();
@@ -108,13 +116,14 @@ TEST_P(RigidSingleVariants, SameAsFixRigidSingle)
   cmds({"compute cb body contact/atom grains", "compute nc body reduce sum c_cb"});
   stock->input->one("compute cb body contact/atom grains");
   stock->input->one("compute nc body reduce sum c_cb");
-  for (int chunk = 0; chunk <= 10; chunk++) {
-    const std::string run = chunk == 0 ? "run 0 post no" : "run 300 post no";
+  const int chunks = v.gravity_com ? 1 : 10;
+  for (int chunk = 0; chunk <= chunks; chunk++) {
+    const std::string run = chunk == 0 ? "run 0 post no" : "run " + num(3000 / chunks) + " post no";
     stock->input->one(run);
     cmd(run);
     if (chunk == 0) EXPECT_EQ(*fast, 1);    // chosen in init()
     builds += lmp->neighbor->ncalls;
-    if (chunk == 10) printf("[ info     ] %s: %d grains, body z %g, %g contacts, %ld builds\n", v.name,
+    if (chunk == chunks) printf("[ info     ] %s: %d grains, body z %g, %g contacts, %ld builds\n", v.name,
                             static_cast<int>(evaluate("count(grains)")), evaluate("f_body[1][3]"),
                             evaluate("c_nc"), static_cast<long>(builds));
     expect_bitwise_equal(state(), [&] {
@@ -122,7 +131,7 @@ TEST_P(RigidSingleVariants, SameAsFixRigidSingle)
       auto s = state();
       std::swap(stock, lmp);
       return s;
-    }(), std::string(v.name) + " step " + num(300 * chunk), QUANTITIES);
+    }(), std::string(v.name) + " step " + num(3000 / chunks * chunk), QUANTITIES);
     contacts = std::max(contacts, evaluate("c_nc"));
     // atoms on the other side of x = 0 than the centre: image flags differ
     if (v.periodic) {
@@ -178,6 +187,32 @@ TEST_F(RigidSingleTest, RestartContinuesIdentically)
     after[k] = state();
   }
   expect_bitwise_equal(after[0], after[1], "1000 steps after the restart", QUANTITIES);
+}
+
+// with the gravity keyword, a run split in two is one run: the second run's
+// first half step feels the weight too. Stock fix rigid misses g dt/2 there.
+TEST_F(RigidSingleTest, SplitRunKeepsTheWeight)
+{
+  const Variant v{"split", false, true, false};
+  const double dt = 2e-6, kick = 0.5 * 9.81 * dt;
+  for (const char *rigid : {"rigid/single", "rigid single"}) {
+    double vz[2];
+    for (int k = 0; k < 2; k++) {
+      delete lmp;
+      lmp = make(MPI_COMM_WORLD);
+      scene(v, rigid);
+      // past step 0 (gravity on), then one step in a new run or in the same
+      cmds(k == 0 ? std::vector<std::string>{"run 300 post no", "run 1 post no"}
+                  : std::vector<std::string>{"run 301 post no"});
+      vz[k] = evaluate("f_body[1][6]");
+    }
+    // the two differ by round-off only: forces summed in another order after the
+    // second run's rebuild, ~1e-15 N of the ~1 N on the body, over dt / M (M = 0.3 g)
+    if (std::string(rigid) == "rigid/single")
+      EXPECT_NEAR(vz[0], vz[1], 1e-9) << "split run differs from one run: " << vz[0] - vz[1];
+    else    // LAMMPS's fix rigid: half a step of weight missing (to 0.1 %)
+      EXPECT_NEAR(vz[0] - vz[1], kick, 1e-3 * kick) << "stock: " << vz[0] - vz[1];
+  }
 }
 
 // bad input: a body style is refused (the body is the group), other
