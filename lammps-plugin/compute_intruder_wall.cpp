@@ -40,6 +40,10 @@
      release X Y Z         release position (default: centre of mass at the
                            first invocation; the angle counts from there)
 
+   Restart files keep the release state (release position, angle, rest
+   timer: an internal fix STORE/GLOBAL, ID_COMPUTE_STORE): defined again with
+   the same ID after read_restart, the compute goes on as if never stopped.
+
    Cost per call: a loop over the group's local atoms for the sums (one
    MPI_Allreduce), plus, for the contact count, a box test of the other local
    atoms against the intruder's bounding box and a bin grid of the intruder's
@@ -56,6 +60,7 @@
 #include "domain.h"
 #include "error.h"
 #include "fix.h"
+#include "fix_store_global.h"
 #include "group.h"
 #include "math_const.h"
 #include "modify.h"
@@ -74,6 +79,14 @@ enum {
   XCM = 0, HORIZ = 3, PENETRATION, VCM, ANGLE = 8, OMEGA, GAP, FWALL, FGRAIN = 14,
   NTOUCH = 17, REST, SECONDS, NVALUES
 };
+
+// the release state in the internal fix STORE/GLOBAL: a format version, then
+// what compute_vector carries from call to call (doubles; the tracer's tag too)
+enum {
+  ST_VERSION = 0, ST_XREF = 1, ST_ORIGIN = 4, ST_TRACER = 7, ST_RADIUS, ST_SIDE, ST_ANGLE,
+  ST_ANGLE_PREV, ST_ANGLE_SEEN, ST_REST_SINCE, ST_WDIM, ST_ADIM, ST_N
+};
+static constexpr double STATE_VERSION = 1.0;    // 0: no release state taken yet
 
 // the sums reduced every call
 enum {
@@ -191,11 +204,77 @@ ComputeIntruderWall::ComputeIntruderWall(LAMMPS *lmp, int narg, char **arg) :
   rest_since = -1.0;
   radius = 0.0;
   side = 1;
+
+  // created now, so that a restart file read before this command hands it
+  // the release state (Modify::add_fix restores a STORE/GLOBAL of this ID)
+  id_store = utils::strdup(std::string(id) + "_COMPUTE_STORE");
+  store = dynamic_cast<FixStoreGlobal *>(
+      modify->add_fix(fmt::format("{} {} STORE/GLOBAL {} 1", id_store, group->names[igroup], static_cast<int>(ST_N))));
+  if (store->restart_reset) {
+    store->restart_reset = 0;
+    load_state();
+  }
 }
 
 ComputeIntruderWall::~ComputeIntruderWall()
 {
+  // check nfix in case all fixes have already been deleted
+  if (modify->nfix) modify->delete_fix(id_store);
+  delete[] id_store;
   delete[] vector;
+}
+
+/* ----------------------------------------------------------------------
+   the release state to and from the store: a run resumed from a restart
+   file goes on measuring from the same release position, angle and rest timer
+------------------------------------------------------------------------- */
+
+void ComputeIntruderWall::save_state()
+{
+  double *st = store->vstore;
+  st[ST_VERSION] = STATE_VERSION;
+  for (int d = 0; d < 3; d++) {
+    st[ST_XREF + d] = xref[d];
+    st[ST_ORIGIN + d] = origin[d];
+  }
+  st[ST_TRACER] = static_cast<double>(tracer);
+  st[ST_RADIUS] = radius;
+  st[ST_SIDE] = side;
+  st[ST_ANGLE] = angle;
+  st[ST_ANGLE_PREV] = angle_prev_raw;
+  st[ST_ANGLE_SEEN] = invoked_first_angle ? 1.0 : 0.0;
+  st[ST_REST_SINCE] = rest_since;
+  st[ST_WDIM] = wdim;
+  st[ST_ADIM] = adim;
+}
+
+void ComputeIntruderWall::load_state()
+{
+  if (store->ncol != 1 || store->nrow != ST_N)
+    error->all(FLERR, "Compute intruder/wall {}: the restart file's state has {} values, this "
+               "version keeps {}: resume with the version that wrote it", id, store->nrow * store->ncol, static_cast<int>(ST_N));
+  const double *st = store->vstore;
+  if (st[ST_VERSION] == 0.0) return;    // written before the first call: take it now
+  if (st[ST_VERSION] != STATE_VERSION)
+    error->all(FLERR, "Compute intruder/wall {}: unknown state format {} in the restart file", id,
+               st[ST_VERSION]);
+  if (static_cast<int>(st[ST_WDIM]) != wdim || static_cast<int>(st[ST_ADIM]) != adim)
+    error->all(FLERR, "Compute intruder/wall {}: the restart file's release state is for wall "
+               "normal {} and axis {}, this compute has {} and {}: give the same wall and axis",
+               id, "xyz"[static_cast<int>(st[ST_WDIM])], "xyz"[static_cast<int>(st[ST_ADIM])],
+               "xyz"[wdim], "xyz"[adim]);
+  for (int d = 0; d < 3; d++) {
+    xref[d] = st[ST_XREF + d];
+    origin[d] = st[ST_ORIGIN + d];
+  }
+  tracer = static_cast<tagint>(st[ST_TRACER]);
+  radius = st[ST_RADIUS];
+  side = static_cast<int>(st[ST_SIDE]);
+  angle = st[ST_ANGLE];
+  angle_prev_raw = st[ST_ANGLE_PREV];
+  invoked_first_angle = st[ST_ANGLE_SEEN] != 0.0;
+  rest_since = st[ST_REST_SINCE];
+  first = false;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -305,9 +384,6 @@ void ComputeIntruderWall::check_rigid_body()
 
 void ComputeIntruderWall::take_release_state()
 {
-  // fix rigid shares its atom-to-body map only once it is set up: check here
-  check_rigid_body();
-
   double **x = atom->x;
   double *rad = atom->radius;
   imageint *image = atom->image;
@@ -358,6 +434,7 @@ void ComputeIntruderWall::take_release_state()
   angle = 0.0;
   rest_since = -1.0;
   first = false;
+  save_state();
 }
 
 /* ----------------------------------------------------------------------
@@ -408,6 +485,11 @@ void ComputeIntruderWall::compute_vector()
 {
   const double t_start = platform::walltime();
   invoked_vector = update->ntimestep;
+  // fix rigid shares its atom-to-body map only once it is set up: check here
+  if (!body_checked) {
+    check_rigid_body();
+    body_checked = true;
+  }
   if (first) take_release_state();
 
   double **x = atom->x, **v = atom->v, **f = atom->f;
@@ -531,5 +613,6 @@ void ComputeIntruderWall::compute_vector()
     rest_since = -1.0;
   vector[REST] = (rest_since >= 0.0 && now - rest_since >= trest) ? 1.0 : 0.0;
   vector[SECONDS] = all[S_SECONDS] / comm->nprocs;
+  save_state();
   seconds += platform::walltime() - t_start;
 }

@@ -43,6 +43,7 @@ class ComputeIntruderWall : public Compute {
   std::vector<double *> gravity_vecs;
 
   bool first;              // release state not yet taken
+  bool body_checked = false;    // the group checked to be one rigid body
   bool first_release_given;
   bool invoked_first_angle;
   double xref[3];          // release centre of mass
@@ -51,6 +52,13 @@ class ComputeIntruderWall : public Compute {
   double angle_prev_raw, angle;
   double rest_since;       // time the speed first fell below vrest (-1: moving)
   double seconds = 0.0;    // wall-clock time spent in compute_vector on this rank
+
+  // the release state, kept in an internal fix STORE/GLOBAL so that restart
+  // files carry it (as compute msd keeps its origins in a fix STORE/ATOM)
+  char *id_store;
+  class FixStoreGlobal *store;
+  void save_state();
+  void load_state();
 
   void take_release_state();
   void check_rigid_body();

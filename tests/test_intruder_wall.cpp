@@ -91,6 +91,46 @@ TEST_F(IntruderTest, DisplacementAngleAndGapExactForKnownMoves)
   EXPECT_NEAR(c(5), 0.002, 1e-12);
 }
 
+// a restart file carries the release state: read back, and the compute
+// defined again with the same ID, displacement and the unwrapped angle go on
+// from the release, not from the restart (in.release -var resume)
+TEST_F(IntruderTest, RestartKeepsTheReleaseState)
+{
+  scene();
+  cmd("compute intr intruder intruder/wall wall xlo axis y radius " + num(R));
+  cmds({"thermo_style custom step c_intr[1]", "run 0",
+        "displace_atoms intruder move 0.003 0 -0.002 units box",
+        "variable px equal xcm(intruder,x)", "variable pz equal xcm(intruder,z)"});
+  for (int k = 1; k <= 4; k++)    // 400 degrees about +y, unwrapped
+    cmds({"displace_atoms intruder rotate ${px} 0.01 ${pz} 0 1 0 100 units box", "run 0"});
+  ASSERT_NEAR(c(9), 400.0 * M_PI / 180.0, 1e-9);
+  const std::string file = scratch() + "intruder_state.restart";
+  cmd("write_restart " + file);
+  const std::vector<std::string> again = {
+      "read_restart " + file, "comm_modify vel yes", "neighbor 0.0005 bin",
+      "neigh_modify delay 0 every 1 check yes exclude type 2 2", "pair_style granular",
+      "pair_coeff * * " + CONTACT, "fix body intruder rigid single"};
+  delete lmp;
+  lmp = make(MPI_COMM_WORLD);
+  cmds(again);
+  cmds({"compute intr intruder intruder/wall wall xlo axis y radius " + num(R),
+        "thermo_style custom step c_intr[1]", "run 0"});
+  // moves of 1e-3 m from sums over the body's atoms: round-off ~1e-15 of them
+  EXPECT_NEAR(c(4), 0.003, TIGHT);
+  EXPECT_NEAR(c(5), 0.002, TIGHT);
+  EXPECT_NEAR(c(9), 400.0 * M_PI / 180.0, 1e-9);
+  cmds({"variable px equal xcm(intruder,x)", "variable pz equal xcm(intruder,z)",
+        "displace_atoms intruder rotate ${px} 0.01 ${pz} 0 1 0 100 units box", "run 0"});
+  EXPECT_NEAR(c(9), 500.0 * M_PI / 180.0, 1e-9) << "the angle does not go on unwrapping";
+  // a compute of another axis does not take the state: refused with the reason
+  delete lmp;
+  lmp = make(MPI_COMM_WORLD);
+  cmds(again);
+  const std::string msg = error_of(lmp, {"compute intr intruder intruder/wall wall xlo axis z"});
+  EXPECT_NE(msg.find("release state is for wall normal x and axis y, this compute has x and z"),
+            std::string::npos) << msg;
+}
+
 TEST_F(IntruderTest, WallOnTheHighSideCountsAwayFromIt)
 {
   scene();
