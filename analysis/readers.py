@@ -37,6 +37,9 @@ def _parse_meta(line):
     return meta
 
 
+RESUMED = re.compile(r"^# resumed from .* at time ([0-9.eE+-]+) s")
+
+
 def read_trajectory(path):
     header = []
     with open(path) as f:
@@ -51,10 +54,34 @@ def read_trajectory(path):
     if not col_lines:
         raise ValueError(f"{path}: no column line ('# time ...')")
     columns = col_lines[0].lstrip("#").split()
-    try:
-        data = np.loadtxt(path, comments="#", ndmin=2)
-    except ValueError as e:
-        raise ValueError(f"{path}: malformed data row: {e}") from None
+    # a resumed release (in.release -var resume FILE) appends a line
+    # "# resumed from FILE at time T s: ..." and rows from T on: they replace
+    # the rows from T on that the interrupted run had written
+    # (a row cut short by the interruption, just before that line, goes too)
+    rows, cut = [], None
+    with open(path) as f:
+        for k, line in enumerate(f, 1):
+            m = RESUMED.match(line)
+            if m:
+                t_resume, cut = float(m.group(1)), None
+                while rows and rows[-1][0] >= t_resume:
+                    rows.pop()
+                continue
+            if cut is not None:
+                raise ValueError(f"{path}: malformed data row at line {cut}")
+            if line.strip() and not line.startswith("#"):
+                try:
+                    row = [float(w) for w in line.split()]
+                except ValueError:
+                    cut = k
+                    continue
+                if rows and len(row) != len(rows[0]):
+                    cut = k
+                    continue
+                rows.append(row)
+    if cut is not None:
+        raise ValueError(f"{path}: malformed data row at line {cut}")
+    data = np.array(rows, dtype=float)
     if data.size == 0:
         raise ValueError(f"{path}: no data rows")
     if data.shape[1] != len(columns):

@@ -142,6 +142,15 @@ add_test(NAME deck.pour_resumes_from_a_file
 set_tests_properties(deck.pour_resumes_from_a_file PROPERTIES TIMEOUT 300
   PASS_REGULAR_EXPRESSION "^resume: ok")
 
+# in.release's resume: a tiny release cut after its first restart file and
+# resumed from it gives the release run through (the state at the restart
+# exactly, the body within 5 nm for 5 ms); bad resume and restart_dt refused
+add_test(NAME deck.release_resumes_from_a_file
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/release_resume_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
+          ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/release_resume ${DECK_OUT}/tiny ${HELESHAW_PYTHON})
+set_tests_properties(deck.release_resumes_from_a_file PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "release resume: ok")
+
 # The timestep override: a number replaces the rule (and a step past the
 # stability bound is warned about, by how much); a negative one is refused.
 # The tiny pour runs 2e-5 s only (a few steps), then stops unsettled.

@@ -153,6 +153,26 @@ def test_trajectory_reader_rejects_broken_files(tmp_path):
         readers.read_trajectory(write(tmp_path, "d.dat", head + "0 1\n0 2\n"))
 
 
+def test_trajectory_reader_keeps_the_resumed_rows(tmp_path):
+    # in.release -var resume: rows from the restart's time on are written again
+    # after a "# resumed" line; the later ones replace the earlier ones
+    head = "# lammps 20250204 commit abc mu 0.5\n# time penetration\n"
+    text = (head + "0 0\n1e-3 1\n2e-3 2\n3e-3 3\n"
+            "# resumed from out/release.restart.a at time 2.000000e-03 s: the rows below replace those above\n"
+            "# time penetration\n2e-3 2\n3e-3 30\n4e-3 40\n")
+    tr = readers.read_trajectory(write(tmp_path, "r.dat", text))
+    assert tr["time"].tolist() == [0.0, 1e-3, 2e-3, 3e-3, 4e-3]
+    assert tr["penetration"].tolist() == [0.0, 1.0, 2.0, 30.0, 40.0]
+    # a row cut short by the interruption, just before the resume line, goes too
+    cut = text.replace("3e-3 3\n# resumed", "3e-3 3\n4e-3\n# resumed")
+    assert readers.read_trajectory(write(tmp_path, "c.dat", cut))["penetration"].tolist() == [0.0, 1.0, 2.0, 30.0, 40.0]
+    with pytest.raises(ValueError, match="malformed data row at line 5"):
+        readers.read_trajectory(write(tmp_path, "d.dat", head + "0 0\n1e-3 1\n2e-3\n3e-3 3\n"))
+    # without the line, time going back is an error, as before
+    with pytest.raises(ValueError, match="does not increase"):
+        readers.read_trajectory(write(tmp_path, "s.dat", head + "0 0\n1e-3 1\n1e-3 2\n"))
+
+
 def test_log_reader(tmp_path):
     p = write(tmp_path, "log", "Loop time of 12.5 on 2 procs for 1000 steps with 8000 atoms\n")
     assert readers.read_log(p) == [{"wall": 12.5, "procs": 2, "steps": 1000, "atoms": 8000}]
