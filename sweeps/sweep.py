@@ -18,10 +18,14 @@ run by run.
 
 Resume: a run works in DIR/NAME/RUN.partial and is renamed to DIR/NAME/RUN
 only once its outputs are complete and valid, so rerunning the command skips
-finished runs, removes and redoes partial ones, and never overwrites a good
-result; killing it loses at most the runs in flight. A finished run whose
-outputs no longer read as valid (corrupted) is moved aside to RUN.bad-N and
-redone.
+finished runs and never overwrites a good result. A partial run goes on from
+where it was cut off: its bed, if poured, is kept, and its release resumes
+from the newer of its restart files (in.release writes one every restart_dt,
+0.01 s; -var resume), the earlier log kept as log.release.cut-K; a partial run
+with neither is redone. Killing a sweep loses at most restart_dt of each release
+in flight, and a bed being poured. A finished run whose outputs no longer read
+as valid (corrupted) is moved aside to RUN.bad-N and redone. With --only I
+(one task of a job array) only run I's files are touched.
 
 Bed policy: "per_run" (default) pours a bed for every seed and parameter set
 (friction changes the packing); "per_seed" pours one bed per seed with the
@@ -159,6 +163,23 @@ def bed_valid(path):
         return False
 
 
+def resume_point(work):
+    """The newer of a release's restart files in work (release.restart.a or .b)
+    that is complete, or None. Complete: its .rigid, which fix rigid writes once
+    the restart file is closed, is not older than it (a file cut off while being
+    written is newer than its .rigid)."""
+    best = None
+    for s in ("a", "b"):
+        f = os.path.join(work, f"release.restart.{s}")
+        try:
+            t = os.path.getmtime(f)
+            if os.path.getmtime(f + ".rigid") >= t and (best is None or t > best[0]):
+                best = (t, f)
+        except OSError:
+            pass
+    return best[1] if best else None
+
+
 def last_error(log):
     try:
         with open(log, errors="replace") as f:
@@ -196,6 +217,8 @@ class Sweep:
         steps = []
         if self.d["bed_policy"] == "per_seed":
             bed = os.path.join(self.dir, "beds", f"seed{run['seed']}")
+        elif bed_valid(work):    # poured before the run was cut off
+            bed = work
         else:
             bed = work
             steps.append(" ".join(map(sh, self.command(
@@ -203,6 +226,9 @@ class Sweep:
                 os.path.join(work, "log.pour")))))
         rel = {"scale": self.d["scale"], **self.d["fixed"], **self.d["release"], **run["params"],
                "bed": bed, "out": work}
+        resume = resume_point(work)
+        if resume:    # a release cut off: on from its restart file
+            rel["resume"] = resume
         steps.append(" ".join(map(sh, self.command("in.release", lmp_vars(rel), os.path.join(work, "log.release")))))
         return " && ".join(steps)
 
@@ -231,8 +257,9 @@ class Sweep:
         self.records[run["id"]] = rec
 
     # -- run the sweep -----------------------------------------------------------
-    def prepare(self):
-        """Status of every run; partial and corrupted ones cleared for a redo."""
+    def prepare(self, only=None):
+        """Status of every run; partial runs without a bed or restart file to go
+        on from, and corrupted ones, cleared for a redo (only run `only`'s, if given)."""
         os.makedirs(self.dir, exist_ok=True)
         old = {}
         if os.path.exists(self.manifest_path):
@@ -242,9 +269,14 @@ class Sweep:
             except (OSError, ValueError, KeyError):
                 old = {}
         todo = []
-        for run in self.runs:
+        for k, run in enumerate(self.runs):
             path = os.path.join(self.dir, run["id"])
-            shutil.rmtree(path + ".partial", ignore_errors=True)
+            if only is not None and k != only:    # another task's: not ours to touch
+                self.record(run, "done" if run_valid(path) else "pending")
+                continue
+            partial = path + ".partial"
+            if not (resume_point(partial) or (self.d["bed_policy"] == "per_run" and bed_valid(partial))):
+                shutil.rmtree(partial, ignore_errors=True)
             if os.path.isdir(path) and run_valid(path):
                 self.record(run, "done", wall=old.get(run["id"], {}).get("wall_time_s"))
                 continue
@@ -256,7 +288,7 @@ class Sweep:
             self.record(run, "pending")
             todo.append(run)
         beds = os.path.join(self.dir, "beds")
-        if os.path.isdir(beds):
+        if os.path.isdir(beds) and only is None:
             for b in os.listdir(beds):
                 if b.endswith(".partial"):
                     shutil.rmtree(os.path.join(beds, b), ignore_errors=True)
@@ -273,7 +305,7 @@ class Sweep:
         return 0
 
     def execute(self, only=None):
-        todo = self.prepare()
+        todo = self.prepare(only)
         if only is not None:
             todo = [r for r in todo if r is self.runs[only]]
         if self.d["bed_policy"] == "per_seed":
@@ -286,6 +318,13 @@ class Sweep:
                 run = queue.pop(0)
                 work = os.path.join(self.dir, run["id"]) + ".partial"
                 os.makedirs(work, exist_ok=True)
+                log = os.path.join(work, "log.release")
+                if resume_point(work) and os.path.exists(log):    # keep the cut run's log
+                    k = 1
+                    while os.path.exists(f"{log}.cut-{k}"):
+                        k += 1
+                    os.rename(log, f"{log}.cut-{k}")
+                    print(f"[{self.d['name']}] {run['id']}: resuming from {resume_point(work)}", flush=True)
                 proc = subprocess.Popen(["bash", "-c", self.script(run, work)], cwd=os.path.join(ROOT, "inputs"),
                                         stdout=subprocess.DEVNULL, stderr=open(os.path.join(work, "stderr"), "w"))
                 running[proc] = (run, work, time.time())

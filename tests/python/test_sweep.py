@@ -159,3 +159,43 @@ def test_per_seed_bed_policy_shares_one_bed_and_relaxes_it(tmp_path):
         log = open(os.path.join(out, "tiny", f"mu{mu}_seed1", "log.release")).read()
         # the shared bed was poured with the default mu = 0.5: only mu = 0.1 relaxes it
         assert ("relaxing the bed for 0.005 s with mu 0.1" in log) == (mu == "0.1"), mu
+
+
+@needs_lmp
+def test_a_release_cut_off_resumes_from_its_restart_file(tmp_path):
+    # one run; killed once its release has written a restart file; the rerun
+    # keeps the bed, goes on from that file and leaves one trajectory to the end
+    p = tmp_path / "cut.toml"
+    p.write_text(TINY.replace("seeds = [1, 2]", "seeds = [1]").replace("mu = [0.1, 0.5]", "mu = [0.5]")
+                 .replace("maxtime = 0.004", "maxtime = 0.03\nrestart_dt = 0.005"))
+    out = str(tmp_path / "out")
+    work = os.path.join(out, "tiny", "mu0.5_seed1.partial")
+    proc = subprocess.Popen([sys.executable, SWEEP, "run", str(p), "--out", out],
+                            stdout=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 600
+    while time.time() < deadline and not os.path.exists(os.path.join(work, "release.restart.a.rigid")):
+        time.sleep(0.05)
+    time.sleep(0.5)    # on into the release past the file
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert os.path.exists(os.path.join(work, "release.restart.a.rigid")), "no restart file before the deadline"
+    assert not os.path.exists(os.path.join(out, "tiny", "mu0.5_seed1")), "the run ended before the kill"
+    bed_stamp = os.path.getmtime(os.path.join(work, "bed.restart"))
+
+    r = sweep(str(p), out)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "mu0.5_seed1: resuming from " in r.stdout
+    final = os.path.join(out, "tiny", "mu0.5_seed1")
+    assert os.path.getmtime(os.path.join(final, "bed.restart")) == bed_stamp    # not poured again
+    assert not os.path.exists(os.path.join(final, "log.pour.cut-1"))
+    log = open(os.path.join(final, "log.release")).read()
+    assert "release: resumed from " in log
+    assert os.path.exists(os.path.join(final, "log.release.cut-1"))    # the cut run's log kept
+    text = open(os.path.join(final, "trajectory.dat")).read()
+    assert text.count("# resumed from ") == 1
+    sys.path.insert(0, os.path.join(ROOT, "analysis"))
+    import readers
+    tr = readers.read_trajectory(os.path.join(final, "trajectory.dat"))
+    # one row a ms, 0 to 0.03 s, time increasing (the rows written twice are read once)
+    assert len(tr.data) == 30 and abs(tr["time"][-1] - 0.03) < 2e-3
+    assert manifest(out)["runs"][0]["status"] == "done"
