@@ -31,6 +31,11 @@ the scatter of one run; a mean over n seeds scatters sqrt(n) times less.
 Runs of axis "scatter" and "check" (a rung repeated on another bed) are in the
 table but not in the error-against-cost plot: their error is not a setting's.
 
+Means over beds: the ladder's [ensembles] (one setting on several beds),
+each mean against the reference ensemble's mean, with the standard error of
+that difference for scale (a single run's x(t) scatters by up to 0.05 from
+round-off alone at this scale, so single-run errors below that are chance).
+
 The target (issue 5): for the reference and each of `other_references`, the
 settings within 0.03 of it on both curves, with how many times less CPU time
 they cost, and whether one does so at 20x or more.
@@ -55,7 +60,7 @@ import readers  # noqa: E402
 from published import nrmse  # noqa: E402
 # the ladder's definition is the driver's (sweeps/fidelity.py): its checks too
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "sweeps"))
-from fidelity import other_references  # noqa: E402
+from fidelity import ensembles, other_references  # noqa: E402
 
 import matplotlib  # noqa: E402
 
@@ -81,24 +86,38 @@ def walltime(path):
     return float(readers.read_summary(path)["walltime"])
 
 
+def job_logs(job_dir, name):
+    """The job's log NAME and the logs of its runs cut off before a resume
+    (NAME.cut-K); for each, the log itself or else its excerpt (.excerpt)."""
+    if not os.path.isdir(job_dir):
+        return []
+    found = [f for f in sorted(os.listdir(job_dir)) if re.fullmatch(re.escape(name) + r"(\.cut-\d+)?(\.excerpt)?", f)]
+    return [os.path.join(job_dir, f) for f in found
+            if not (f.endswith(".excerpt") and f[:-len(".excerpt")] in found)]
+
+
 def cpu_seconds(job_dir):
     """CPU seconds of every run loop in the job's log (loop time x CPU use x
-    ranks): what the job costs on a free core, whatever else the machine ran."""
+    ranks), and in the logs of its runs cut off before a resume: what the job
+    costs on a free core, whatever else the machine ran."""
     for name in LOGS:
-        for path in (os.path.join(job_dir, name), os.path.join(job_dir, name + ".excerpt")):
-            if os.path.exists(path):
-                total, loop = 0.0, None
-                with open(path, errors="replace") as f:
-                    for line in f:
-                        m = re.match(r"Loop time of ([0-9.eE+-]+) on (\d+) procs", line)
-                        if m:
-                            loop = float(m.group(1)) * int(m.group(2))
-                            continue
-                        m = re.match(r"\s*([0-9.]+)% CPU use", line)
-                        if m and loop is not None:
-                            total += loop * float(m.group(1)) / 100.0
-                            loop = None
-                return total
+        paths = job_logs(job_dir, name)
+        if not paths:
+            continue
+        total = 0.0
+        for path in paths:
+            loop = None
+            with open(path, errors="replace") as f:
+                for line in f:
+                    m = re.match(r"Loop time of ([0-9.eE+-]+) on (\d+) procs", line)
+                    if m:
+                        loop = float(m.group(1)) * int(m.group(2))
+                        continue
+                    m = re.match(r"\s*([0-9.]+)% CPU use", line)
+                    if m and loop is not None:
+                        total += loop * float(m.group(1)) / 100.0
+                        loop = None
+        return total
     raise ValueError(f"{job_dir}: no log")
 
 
@@ -134,6 +153,52 @@ def stop_reason(job_dir):
         except OSError:
             pass
     return "no error line"
+
+
+def ensemble_means(members, done):
+    """Mean curves of the runs on a common time grid (up to the shortest), the
+    standard error of the mean at each time, z and x: (grid, [mean_z, mean_x], [se_z, se_x])."""
+    hi = min(done[m][0][-1] for m in members)
+    grid = np.linspace(0.0, hi, 400)
+    means, ses = [], []
+    for k in (1, 2):
+        ys = np.array([np.interp(grid, done[m][0], done[m][k]) for m in members])
+        means.append(ys.mean(axis=0))
+        ses.append(ys.std(axis=0, ddof=1) / np.sqrt(len(members)))
+    return grid, means, ses
+
+
+def ensemble_table(ens, done, cost):
+    """Each ensemble's mean curves against the reference ensemble's: NRMSE of the
+    means, and for scale the standard error of that difference (RMS over time of
+    the two means' standard errors combined, over the reference mean's largest
+    |value|); cost per run (CPU s, pour and release). Markdown."""
+    if "reference" not in ens:
+        return ""
+    have = {n: [m for m in ms if m in done] for n, ms in ens.items()}
+    if len(have["reference"]) < 2:
+        return ""
+    g0, m0, s0 = ensemble_means(have["reference"], done)
+    out = ["\nMeans over beds (`ensembles`): each setting's mean curves against the reference "
+           f"setting's ({', '.join(have['reference'])}), NRMSE of the means +- the standard error "
+           "of their difference.\n\n| ensemble | runs | CPU s per run | reference / it | NRMSE z | NRMSE x |\n"
+           "| --- | --- | --- | --- | --- | --- |\n"]
+    c0 = np.mean([sum(cost[m]) for m in have["reference"]])
+    for n, ms in have.items():
+        if len(ms) < 2:
+            continue
+        g, m, se = ensemble_means(ms, done)
+        c = np.mean([sum(cost[x]) for x in ms])
+        cols = []
+        for k in range(2):
+            if n == "reference":    # its own mean's standard error
+                cols.append(f"- (+- {np.sqrt(np.mean(s0[k] ** 2)) / np.max(np.abs(m0[k])):.4f})")
+                continue
+            e = nrmse(g, m[k], g0, m0[k])
+            both = np.sqrt(np.interp(g0, g, se[k]) ** 2 + s0[k] ** 2)
+            cols.append(f"{e:.4f} +- {np.sqrt(np.mean(both ** 2)) / np.max(np.abs(m0[k])):.4f}")
+        out.append(f"| {n} | {', '.join(ms)} | {c:.0f} | {c0 / c:.1f} | {cols[0]} | {cols[1]} |\n")
+    return "".join(out)
 
 
 def target(runs, done, cost, stopped, yardsticks):
@@ -173,10 +238,12 @@ def collect(d, src, dest):
             for f in RAW:
                 if os.path.exists(os.path.join(s, f)):
                     shutil.copy2(os.path.join(s, f), os.path.join(t, f))
-            for f in LOGS:
-                if os.path.exists(os.path.join(s, f)):
-                    with open(os.path.join(s, f), errors="replace") as src_f, \
-                            open(os.path.join(t, f + ".excerpt"), "w") as dst:
+            for f in LOGS:    # and the logs of runs cut off before a resume
+                for path in job_logs(s, f):
+                    if path.endswith(".excerpt"):
+                        continue
+                    with open(path, errors="replace") as src_f, \
+                            open(os.path.join(t, os.path.basename(path) + ".excerpt"), "w") as dst:
                         dst.writelines(line for line in src_f if KEEP.match(line))
     if os.path.exists(os.path.join(src, "manifest.json")):
         shutil.copy2(os.path.join(src, "manifest.json"), os.path.join(dest, "manifest.json"))
@@ -248,6 +315,7 @@ def report(d, src, outdir):
         f.write(f"\nSeed-to-seed scatter of one run ({len(group)} beds of the preset): "
                 f"z {sc[0]:.4f}, x {sc[1]:.4f}.\n")
         f.write(target(runs, done, cost, stopped, ["reference"] + [o for o in others if o in done]))
+        f.write(ensemble_table(ensembles(d), done, cost))
     png = error_vs_cost.plot(error_vs_cost.read_table(csv), os.path.join(outdir, "fidelity.png"))
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
     for n, (t, z, x, _) in done.items():

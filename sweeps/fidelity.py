@@ -4,7 +4,9 @@
 usage:
   fidelity.py run LADDER.toml [--out DIR] [--parallel N] [--dry-run]
 
-LADDER.toml (sweeps/fidelity.toml) holds `scale`, `parallel`, a [release] table
+LADDER.toml (sweeps/fidelity.toml) holds `scale`, `parallel`, `other_references`
+(runs every run is also compared with), [ensembles] (name = [runs]: one
+setting on several beds, compared by their means), a [release] table
 of variables common to every release, [beds.NAME] tables of in.pour variables
 and [runs.NAME] tables naming their `bed`, their `axis` (reference, E, safety,
 bed, width, count (grains in the same cell), body, scatter, roundoff: the same
@@ -16,7 +18,9 @@ Each job is one 1-rank `lmp` process, PARALLEL at a time, in the file's order
 of runs (put the longest first): a release starts once its bed exists, and a
 bed starts when the first run still waiting for it comes up in that order. Resume as in sweep.py: a job works in
 DIR/beds/NAME.partial or DIR/runs/NAME.partial and is renamed once its outputs
-read as valid; rerunning skips finished jobs and redoes partial ones. Failed
+read as valid; rerunning skips finished jobs, resumes a partial release from
+its newer restart file (the cut run's log kept as log.release.cut-K) and
+redoes other partial jobs. Failed
 jobs are reported with their log's error line and do not stop the others.
 DIR/manifest.json records every job's variables, status, wall time, LAMMPS
 version and git commit. A job still running under an earlier invocation
@@ -34,7 +38,7 @@ import tomllib
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from sweep import bed_valid, git_commit, last_error, lmp_vars, run_valid  # noqa: E402
+from sweep import bed_valid, git_commit, last_error, lmp_vars, resume_point, run_valid  # noqa: E402
 
 META = ("bed", "axis", "label", "against")
 # check: a run that repeats a rung on another bed (in the table, not in the
@@ -50,6 +54,23 @@ def other_references(d, where=""):
         if o not in d["runs"]:
             raise ValueError(f"{where}other_references: '{o}' is not a run")
     return others
+
+
+def ensembles(d, where=""):
+    """The ladder's `ensembles`: name -> list of runs (one setting on several
+    beds), checked; the one named "reference" is what the others are measured against."""
+    ens = d.get("ensembles", {})
+    if not isinstance(ens, dict):
+        raise ValueError(f"{where}ensembles must be a table of name = [runs]")
+    for name, members in ens.items():
+        if not isinstance(members, list) or len(members) < 2:
+            raise ValueError(f"{where}ensembles.{name} must list two runs or more")
+        for m in members:
+            if m not in d["runs"]:
+                raise ValueError(f"{where}ensembles.{name}: {m!r} is not a run")
+    if ens and "reference" not in ens:
+        raise ValueError(f"{where}ensembles needs one named reference, to measure the others against")
+    return ens
 
 
 def load(path):
@@ -68,6 +89,7 @@ def load(path):
         if r.get("against", "reference") not in d["runs"]:
             raise ValueError(f"{path}: run {name}: against '{r['against']}' is not a run")
     other_references(d, f"{path}: ")
+    ensembles(d, f"{path}: ")
     d.setdefault("parallel", 2)
     d.setdefault("release", {})
     d["path"] = os.path.abspath(path)
@@ -139,6 +161,8 @@ class Ladder:
         r = self.d["runs"][name]
         v = {"scale": self.d["scale"], **self.d["release"], **{k: x for k, x in r.items() if k not in META},
              "bed": self.bed_dir(r["bed"]), "out": work}
+        if resume_point(work):    # a release cut off: on from its restart file
+            v["resume"] = resume_point(work)
         return [self.lmp, "-in", "in.release", "-log", os.path.join(work, "log.release"), "-screen", "none"] + lmp_vars(v)
 
     def record(self, key, **kw):
@@ -211,8 +235,17 @@ class Ladder:
                     busy_beds.add(name)
                     final, cmd = self.bed_dir(name), self.bed_command
                 work = final + ".partial"
-                shutil.rmtree(work, ignore_errors=True)
-                os.makedirs(work)
+                log = os.path.join(work, "log.release")
+                if kind == "run" and resume_point(work):
+                    k = 1
+                    while os.path.exists(f"{log}.cut-{k}"):
+                        k += 1
+                    if os.path.exists(log):
+                        os.rename(log, f"{log}.cut-{k}")
+                    print(f"[fidelity] run {name}: resuming from {resume_point(work)}", flush=True)
+                else:
+                    shutil.rmtree(work, ignore_errors=True)
+                    os.makedirs(work)
                 proc = subprocess.Popen(cmd(name, work), cwd=os.path.join(ROOT, "inputs"), env=env,
                                         stdout=subprocess.DEVNULL, stderr=open(os.path.join(work, "stderr"), "w"))
                 with open(os.path.join(work, "owner"), "w") as f:

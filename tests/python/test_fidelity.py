@@ -2,6 +2,7 @@
 import os
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -165,6 +166,9 @@ def test_report_needs_a_reference(ladder, tmp_path):
     (lambda s: s.replace('bed = "b2"', 'bed = "b9"'), "bed 'b9' is not one of"),
     (lambda s: s.replace('axis = "scatter"', 'axis = "colour"'), "axis must be one of"),
     (lambda s: s.replace('against = "preset"', 'against = "nothing"'), "against 'nothing' is not a run"),
+    (lambda s: s + '[ensembles]\nreference = ["reference", "nothing"]\n', "ensembles.reference: 'nothing' is not a run"),
+    (lambda s: s + '[ensembles]\nreference = ["reference"]\n', "ensembles.reference must list two runs or more"),
+    (lambda s: s + '[ensembles]\nother = ["reference", "preset"]\n', "ensembles needs one named reference"),
 ])
 def test_bad_ladder_is_refused(tmp_path, edit, message):
     p = tmp_path / "bad.toml"
@@ -250,3 +254,53 @@ def test_report_states_the_target_against_each_yardstick(ladder, tmp_path):
     write_run(out / "runs" / "preset", t, zr, xr + 0.1 * xr.max(), loop=100.0, cpu=1.0)
     lines = open(fidelity_report.report(d, str(out), str(tmp_path / "rep2"))[1]).read().splitlines()
     assert "- against `reference` (260 CPU s): not met; within 0.03: none" in lines
+
+
+def test_a_release_cut_off_resumes_and_its_cost_counts_both_parts(ladder, tmp_path):
+    toml, out, t, zr, xr = ladder
+    import tomllib
+    d = tomllib.loads(toml.read_text())
+    lad = fidelity.Ladder(fidelity.load(str(toml)), out)
+    work = lad.run_dir("preset") + ".partial"
+    os.makedirs(work)
+    assert "-var resume" not in " ".join(lad.run_command("preset", work))
+    # a restart file and its .rigid (written after it): the release goes on from it
+    for f in ("release.restart.a", "release.restart.a.rigid"):
+        open(os.path.join(work, f), "w").write("x")
+    assert f"-var resume {work}/release.restart.a" in " ".join(lad.run_command("preset", work))
+    # a newer .b cut off while being written (its .rigid older than it): not taken
+    open(os.path.join(work, "release.restart.b.rigid"), "w").write("x")
+    time.sleep(0.02)
+    open(os.path.join(work, "release.restart.b"), "w").write("x")
+    os.utime(os.path.join(work, "release.restart.a"), (time.time() - 10, time.time() - 10))
+    os.utime(os.path.join(work, "release.restart.a.rigid"), (time.time() - 9, time.time() - 9))
+    assert f"-var resume {work}/release.restart.a" in " ".join(lad.run_command("preset", work))
+    # the cost of a resumed run: its log and the cut run's (loop time x CPU use)
+    d2 = out / "runs" / "reference"
+    with open(d2 / "log.release.cut-1", "w") as f:
+        f.write("Loop time of 30 on 1 procs for 10 steps with 5 atoms\n\n100.0% CPU use with 1 MPI tasks\n")
+    assert fidelity_report.cpu_seconds(str(d2)) == pytest.approx(60.0 + 30.0)
+    fidelity_report.collect(d, str(out), str(tmp_path / "raw"))
+    assert (tmp_path / "raw" / "runs" / "reference" / "log.release.cut-1.excerpt").exists()
+    assert fidelity_report.cpu_seconds(str(tmp_path / "raw" / "runs" / "reference")) == pytest.approx(90.0)
+
+
+def test_report_compares_the_means_of_ensembles(ladder, tmp_path):
+    toml, out, t, zr, xr = ladder
+    import tomllib
+    d = tomllib.loads(toml.read_text() + '[ensembles]\nreference = ["reference", "preset"]\n'
+                      'pair = ["preset", "preset-seed2"]\n')
+    lines = open(fidelity_report.report(d, str(out), str(tmp_path / "rep"))[1]).read().splitlines()
+    row = next(line for line in lines if line.startswith("| pair |")).split("|")
+    # means: reference z + 0.5 mm, x; pair z + 2 mm, x + 1 mm. Standard errors of the
+    # means: 0.5 mm (two runs 1 mm apart) and 1 mm (2 mm apart) in z, 0 and 1 mm in x
+    ez, sz = (float(v) for v in row[5].split("+-"))
+    ex, sx = (float(v) for v in row[6].split("+-"))
+    assert ez == pytest.approx(0.0015 / (zr.max() + 0.0005), abs=1e-4)    # the table holds 4 digits
+    assert sz == pytest.approx(np.hypot(0.0005, 0.001) / (zr.max() + 0.0005), abs=1e-4)
+    assert ex == pytest.approx(0.001 / xr.max(), abs=1e-4)
+    assert sx == pytest.approx(0.001 / xr.max(), abs=1e-4)
+    # cost per run: 260 CPU s each (the fixture's logs)
+    assert row[3].strip() == "260" and row[4].strip() == "1.0"
+    ref = next(line for line in lines if line.startswith("| reference | reference, preset |")).split("|")
+    assert ref[5].strip() == f"- (+- {0.0005 / (zr.max() + 0.0005):.4f})"
