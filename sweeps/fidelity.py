@@ -38,7 +38,7 @@ import tomllib
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from sweep import bed_valid, git_commit, last_error, lmp_vars, resume_point, run_valid  # noqa: E402
+from sweep import bed_valid, drop_resume_files, git_commit, last_error, lmp_vars, resume_point, run_valid  # noqa: E402
 
 META = ("bed", "axis", "label", "against")
 # check: a run that repeats a rung on another bed (in the table, not in the
@@ -268,6 +268,7 @@ class Ladder:
                 if ok:
                     shutil.rmtree(final, ignore_errors=True)
                     os.rename(work, final)
+                    drop_resume_files(final)
                     self.record(f"{kind}/{name}", status="done", wall_s=wall)
                 else:
                     err = last_error(os.path.join(work, "log.pour" if kind == "bed" else "log.release"))

@@ -180,6 +180,17 @@ def resume_point(work):
     return best[1] if best else None
 
 
+def drop_resume_files(done):
+    """A finished release needs its periodic restart files no more (the last
+    one, release.restart, stays: a larger maxtime goes on from it)."""
+    for s in ("a", "b"):
+        for f in (f"release.restart.{s}", f"release.restart.{s}.rigid"):
+            try:
+                os.remove(os.path.join(done, f))
+            except OSError:
+                pass
+
+
 def last_error(log):
     try:
         with open(log, errors="replace") as f:
@@ -337,6 +348,7 @@ class Sweep:
                 final = os.path.join(self.dir, run["id"])
                 if proc.returncode == 0 and run_valid(work):
                     os.rename(work, final)
+                    drop_resume_files(final)
                     self.record(run, "done", wall=wall)
                     done += 1
                     durations.append(wall)

@@ -199,3 +199,6 @@ def test_a_release_cut_off_resumes_from_its_restart_file(tmp_path):
     # one row a ms, 0 to 0.03 s, time increasing (the rows written twice are read once)
     assert len(tr.data) == 30 and abs(tr["time"][-1] - 0.03) < 2e-3
     assert manifest(out)["runs"][0]["status"] == "done"
+    # done: the periodic restart files go, the last one stays
+    assert not [f for f in os.listdir(final) if f.startswith(("release.restart.a", "release.restart.b"))]
+    assert os.path.exists(os.path.join(final, "release.restart"))
