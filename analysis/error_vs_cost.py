@@ -40,7 +40,8 @@ def read_table(path):
     return out
 
 
-def plot(rows, out, target=0.03):
+def plot(rows, out, target=0.03, speedup=None):
+    """speedup: also mark the run time that many times below the reference's."""
     fig, ax = plt.subplots(figsize=(6, 4.5), constrained_layout=True)
     ref = [r for r in rows if r["nrmse_z"] == 0 and r["nrmse_x"] == 0]
     pts = [r for r in rows if r not in ref]
@@ -53,6 +54,8 @@ def plot(rows, out, target=0.03):
     ax.axhline(target, color="red", ls="--", label=f"target {target}")
     for r in ref:
         ax.axvline(r["wall_s"], color="k", lw=0.8, label=f"reference: {r['setting']}")
+        if speedup:
+            ax.axvline(r["wall_s"] / speedup, color="red", lw=0.8, ls="--", label=f"{speedup:g}x less run time")
     ax.set_xlabel("run time on one core (s)")
     ax.set_ylabel("normalised RMSE against the reference")
     ax.legend(fontsize=7)

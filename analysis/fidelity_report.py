@@ -42,7 +42,9 @@ they cost, and whether one does so at 20x or more.
 
 Writes OUTDIR/fidelity.csv (analysis/error_vs_cost.py's columns),
 OUTDIR/fidelity.md (the table), OUTDIR/fidelity.png (error against cost,
-log-log) and OUTDIR/fidelity_curves.png (the curves).
+log-log), the same against each of `other_references` that ran as long as
+the reference (OUTDIR/fidelity_vs_NAME.csv and .png; full-length runs only)
+and OUTDIR/fidelity_curves.png (the curves).
 """
 import argparse
 import re
@@ -316,7 +318,20 @@ def report(d, src, outdir):
                 f"z {sc[0]:.4f}, x {sc[1]:.4f}.\n")
         f.write(target(runs, done, cost, stopped, ["reference"] + [o for o in others if o in done]))
         f.write(ensemble_table(ensembles(d), done, cost))
-    png = error_vs_cost.plot(error_vs_cost.read_table(csv), os.path.join(outdir, "fidelity.png"))
+    png = error_vs_cost.plot(error_vs_cost.read_table(csv), os.path.join(outdir, "fidelity.png"),
+                             speedup=TARGET_SPEEDUP)
+    # and against each other reference: fidelity_vs_NAME.csv and .png
+    for o in [o for o in others if o in done and o not in stopped]:
+        path = os.path.join(outdir, f"fidelity_vs_{o}.csv")
+        with open(path, "w") as f:
+            f.write(",".join(error_vs_cost.COLUMNS) + "\n")
+            for n in done:
+                if n != o and (n in stopped or runs[n]["axis"] in ("scatter", "check")
+                               or done[n][0][-1] < done[o][0][-1] - 0.005):
+                    continue
+                e = [0.0, 0.0] if n == o else compare(done[n], done[o])
+                f.write(",".join([n] + [f"{v:.6g}" for v in (sum(cost[n]), *e, *sc)]) + "\n")
+        error_vs_cost.plot(error_vs_cost.read_table(path), path[:-len(".csv")] + ".png", speedup=TARGET_SPEEDUP)
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
     for n, (t, z, x, _) in done.items():
         style = dict(lw=2.2, color="k") if n == "reference" else dict(lw=1)

@@ -125,6 +125,12 @@ def test_report_against_other_references(ladder, tmp_path):
     assert float(ref[-3]) == pytest.approx(0.001 / (zr.max() + 0.001), abs=1e-4)  # the table holds 4 digits
     assert float(ref[-2]) == pytest.approx(0.0, abs=1e-9)
     assert next(line for line in lines if line.startswith("| preset |")).endswith("| - | - |")
+    # the error-against-cost table and plot against it: the preset at 0, the reference
+    # as above, the 0.05 s run left out (shorter than the preset)
+    rows = {r["setting"]: r for r in __import__("error_vs_cost").read_table(str(tmp_path / "rep" / "fidelity_vs_preset.csv"))}
+    assert rows["preset"]["nrmse_z"] == 0.0 and "short" not in rows and "preset-seed2" not in rows
+    assert rows["reference"]["nrmse_z"] == pytest.approx(0.001 / (zr.max() + 0.001), rel=1e-4)
+    assert os.path.getsize(tmp_path / "rep" / "fidelity_vs_preset.png") > 0
     # two of them: two pairs of columns, in the order given
     d["other_references"] = ["preset", "reference"]
     lines = open(fidelity_report.report(d, str(out), str(tmp_path / "rep3"))[1]).read().splitlines()
