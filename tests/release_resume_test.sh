@@ -71,6 +71,10 @@ cp "$out/cut/release.restart" "$out/norigid.restart"
 release -var out "$out/cut" -var resume "$out/norigid.restart" > "$out/bad2.txt" 2>&1
 [ $? -ne 0 ] || fail "a restart file without its .rigid was accepted"
 grep -q "no $out/norigid.restart.rigid next to it" "$out/bad2.txt" || fail "missing .rigid: no clear error"
+release -var out "$out/cut" -var maxtime 0.03 -var resume "$out/cut/release.restart" > "$out/bad4.txt" 2>&1
+[ $? -ne 0 ] || fail "a resume past maxtime was accepted"
+grep -q "the release is at t = 0.03.* already, maxtime = 0.03 s: give a larger maxtime" "$out/bad4.txt" \
+  || fail "resume past maxtime: no clear error"
 release -var out "$out/cut" -var maxtime 0.002 -var restart_dt 1e-4 > "$out/bad3.txt" 2>&1
 [ $? -ne 0 ] || fail "restart_dt below dt_out was accepted"
 grep -q "ERROR: restart_dt = 1e-4 s: give at least dt_out" "$out/bad3.txt" || fail "restart_dt: no clear error"
