@@ -170,14 +170,15 @@ def ensemble_means(members, done):
     return grid, means, ses
 
 
-def ensemble_table(ens, done, cost):
+def ensemble_table(ens, done, cost, stopped=()):
     """Each ensemble's mean curves against the reference ensemble's: NRMSE of the
     means, and for scale the standard error of that difference (RMS over time of
     the two means' standard errors combined, over the reference mean's largest
-    |value|); cost per run (CPU s, pour and release). Markdown."""
+    |value|); cost per run (CPU s, pour and release). Runs that stopped (or are
+    still running) are left out. Markdown."""
     if "reference" not in ens:
         return ""
-    have = {n: [m for m in ms if m in done] for n, ms in ens.items()}
+    have = {n: [m for m in ms if m in done and m not in stopped] for n, ms in ens.items()}
     if len(have["reference"]) < 2:
         return ""
     g0, m0, s0 = ensemble_means(have["reference"], done)
@@ -317,7 +318,7 @@ def report(d, src, outdir):
         f.write(f"\nSeed-to-seed scatter of one run ({len(group)} beds of the preset): "
                 f"z {sc[0]:.4f}, x {sc[1]:.4f}.\n")
         f.write(target(runs, done, cost, stopped, ["reference"] + [o for o in others if o in done]))
-        f.write(ensemble_table(ensembles(d), done, cost))
+        f.write(ensemble_table(ensembles(d), done, cost, stopped))
     png = error_vs_cost.plot(error_vs_cost.read_table(csv), os.path.join(outdir, "fidelity.png"),
                              speedup=TARGET_SPEEDUP)
     # and against each other reference: fidelity_vs_NAME.csv and .png
