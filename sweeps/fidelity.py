@@ -38,7 +38,8 @@ import tomllib
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from sweep import bed_valid, drop_resume_files, git_commit, last_error, lmp_vars, resume_point, run_valid  # noqa: E402
+from sweep import (bed_valid, drop_resume_files, git_commit, last_error, lmp_vars, resume_point,  # noqa: E402
+                   run_valid, set_aside_cut_log)
 
 META = ("bed", "axis", "label", "against")
 # check: a run that repeats a rung on another bed (in the table, not in the
@@ -235,14 +236,9 @@ class Ladder:
                     busy_beds.add(name)
                     final, cmd = self.bed_dir(name), self.bed_command
                 work = final + ".partial"
-                log = os.path.join(work, "log.release")
-                if kind == "run" and resume_point(work):
-                    k = 1
-                    while os.path.exists(f"{log}.cut-{k}"):
-                        k += 1
-                    if os.path.exists(log):
-                        os.rename(log, f"{log}.cut-{k}")
-                    print(f"[fidelity] run {name}: resuming from {resume_point(work)}", flush=True)
+                resume = set_aside_cut_log(work) if kind == "run" else None
+                if resume:
+                    print(f"[fidelity] run {name}: resuming from {resume}", flush=True)
                 else:
                     shutil.rmtree(work, ignore_errors=True)
                     os.makedirs(work)

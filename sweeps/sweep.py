@@ -180,6 +180,20 @@ def resume_point(work):
     return best[1] if best else None
 
 
+def set_aside_cut_log(work, name="log.release"):
+    """Before a release resumes in work: its cut run's log becomes NAME.cut-K
+    (the next free K), so the resumed run's log does not overwrite it. Returns
+    the restart file it resumes from, or None (nothing to resume)."""
+    resume = resume_point(work)
+    log = os.path.join(work, name)
+    if resume and os.path.exists(log):
+        k = 1
+        while os.path.exists(f"{log}.cut-{k}"):
+            k += 1
+        os.rename(log, f"{log}.cut-{k}")
+    return resume
+
+
 def drop_resume_files(done):
     """A finished release needs its periodic restart files no more (the last
     one, release.restart, stays: a larger maxtime goes on from it)."""
@@ -329,13 +343,9 @@ class Sweep:
                 run = queue.pop(0)
                 work = os.path.join(self.dir, run["id"]) + ".partial"
                 os.makedirs(work, exist_ok=True)
-                log = os.path.join(work, "log.release")
-                if resume_point(work) and os.path.exists(log):    # keep the cut run's log
-                    k = 1
-                    while os.path.exists(f"{log}.cut-{k}"):
-                        k += 1
-                    os.rename(log, f"{log}.cut-{k}")
-                    print(f"[{self.d['name']}] {run['id']}: resuming from {resume_point(work)}", flush=True)
+                resume = set_aside_cut_log(work)
+                if resume:
+                    print(f"[{self.d['name']}] {run['id']}: resuming from {resume}", flush=True)
                 proc = subprocess.Popen(["bash", "-c", self.script(run, work)], cwd=os.path.join(ROOT, "inputs"),
                                         stdout=subprocess.DEVNULL, stderr=open(os.path.join(work, "stderr"), "w"))
                 running[proc] = (run, work, time.time())
