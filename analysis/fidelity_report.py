@@ -204,18 +204,22 @@ def ensemble_table(ens, done, cost, stopped=()):
     return "".join(out)
 
 
+def candidates(runs, done, stopped, y):
+    """The settings measured against yardstick y: run as long as it, not
+    stopped, not a repeat on another bed (axes scatter and check), not y."""
+    return [n for n in done if n != y and n not in stopped and runs[n]["axis"] not in ("scatter", "check")
+            and done[n][0][-1] >= done[y][0][-1] - 0.005]
+
+
 def target(runs, done, cost, stopped, yardsticks):
     """Issue 5's target against each yardstick: the settings within TARGET_NRMSE
     of it on both curves, cheapest first, with how many times less CPU time
-    they take; markdown. A candidate is a setting run as long as the yardstick
-    (not a stopped run, nor a repeat on another bed: axes scatter and check)."""
+    they take; markdown (candidates: `candidates`)."""
     out = [f"\nTarget: within {TARGET_NRMSE} on both curves at {TARGET_SPEEDUP:g}x less CPU time (pour and release).\n"]
     for y in yardsticks:
-        ty, ycost = done[y][0][-1], sum(cost[y])
+        ycost = sum(cost[y])
         fits = []
-        for n in done:
-            if n == y or n in stopped or runs[n]["axis"] in ("scatter", "check") or done[n][0][-1] < ty - 0.005:
-                continue
+        for n in candidates(runs, done, stopped, y):
             ez, ex = compare(done[n], done[y])
             if ez <= TARGET_NRMSE and ex <= TARGET_NRMSE:
                 fits.append((ycost / sum(cost[n]), n, ez, ex))
@@ -326,10 +330,8 @@ def report(d, src, outdir):
         path = os.path.join(outdir, f"fidelity_vs_{o}.csv")
         with open(path, "w") as f:
             f.write(",".join(error_vs_cost.COLUMNS) + "\n")
-            for n in done:
-                if n != o and (n in stopped or runs[n]["axis"] in ("scatter", "check")
-                               or done[n][0][-1] < done[o][0][-1] - 0.005):
-                    continue
+            measured = set(candidates(runs, done, stopped, o))
+            for n in [n for n in done if n == o or n in measured]:
                 e = [0.0, 0.0] if n == o else compare(done[n], done[o])
                 f.write(",".join([n] + [f"{v:.6g}" for v in (sum(cost[n]), *e, *sc)]) + "\n")
         error_vs_cost.plot(error_vs_cost.read_table(path), path[:-len(".csv")] + ".png", speedup=TARGET_SPEEDUP)

@@ -162,8 +162,9 @@ class Ladder:
         r = self.d["runs"][name]
         v = {"scale": self.d["scale"], **self.d["release"], **{k: x for k, x in r.items() if k not in META},
              "bed": self.bed_dir(r["bed"]), "out": work}
-        if resume_point(work):    # a release cut off: on from its restart file
-            v["resume"] = resume_point(work)
+        resume = resume_point(work)
+        if resume:    # a release cut off: on from its restart file
+            v["resume"] = resume
         return [self.lmp, "-in", "in.release", "-log", os.path.join(work, "log.release"), "-screen", "none"] + lmp_vars(v)
 
     def record(self, key, **kw):
