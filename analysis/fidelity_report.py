@@ -72,6 +72,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 # issue 5's target: a preset within this NRMSE of the reference on both curves
 # (below the paper's own simulation-experiment error), at this many times less run time
 TARGET_NRMSE, TARGET_SPEEDUP = 0.03, 20.0
+# the roll-off's time: when x passes this fraction of the reference mean's
+# largest x (20 %: past the first, noisy, millimetres, well before the end)
+ROLL_LEVEL = 0.2
 RAW = ("trajectory.dat", "release.summary", "bed.summary", "bed.params.in")
 LOGS = ("log.pour", "log.release")
 # the lines of a log the report and a reader need (collect keeps only these)
@@ -170,11 +173,25 @@ def ensemble_means(members, done):
     return grid, means, ses
 
 
+def passing_time(t, x, level):
+    """The first time x(t) reaches level (linear between rows), or nan."""
+    k = np.flatnonzero(x >= level)
+    if not len(k):
+        return float("nan")
+    k = k[0]
+    if k == 0:
+        return float(t[0])
+    return float(t[k - 1] + (level - x[k - 1]) * (t[k] - t[k - 1]) / (x[k] - x[k - 1]))
+
+
 def ensemble_table(ens, done, cost, stopped=()):
     """Each ensemble's mean curves against the reference ensemble's: NRMSE of the
     means, and for scale the standard error of that difference (RMS over time of
     the two means' standard errors combined, over the reference mean's largest
-    |value|); cost per run (CPU s, pour and release). Runs that stopped (or are
+    |value|); cost per run (CPU s, pour and release); and when the roll-off
+    happens, in physical units: the time x passes ROLL_LEVEL of the reference
+    mean's largest x, mean over the runs +- its standard error, and how much
+    later than the reference's (+- the combined error). Runs that stopped (or are
     still running) are left out. Markdown."""
     if "reference" not in ens:
         return ""
@@ -184,9 +201,18 @@ def ensemble_table(ens, done, cost, stopped=()):
     g0, m0, s0 = ensemble_means(have["reference"], done)
     out = ["\nMeans over beds (`ensembles`): each setting's mean curves against the reference "
            f"setting's ({', '.join(have['reference'])}), NRMSE of the means +- the standard error "
-           "of their difference.\n\n| ensemble | runs | CPU s per run | reference / it | NRMSE z | NRMSE x |\n"
-           "| --- | --- | --- | --- | --- | --- |\n"]
+           "of their difference; x passes "
+           f"{100 * ROLL_LEVEL:.0f} % of the reference mean's largest x: when (mean +- standard error over the "
+           "runs), and how much later than in the reference runs.\n\n"
+           "| ensemble | runs | CPU s per run | reference / it | NRMSE z | NRMSE x | roll-off (ms) | later (ms) |\n"
+           "| --- | --- | --- | --- | --- | --- | --- | --- |\n"]
     c0 = np.mean([sum(cost[m]) for m in have["reference"]])
+    level = ROLL_LEVEL * np.max(m0[1])
+
+    def roll(ms):
+        ts = np.array([passing_time(done[m][0], done[m][2], level) for m in ms]) * 1e3
+        return ts.mean(), ts.std(ddof=1) / np.sqrt(len(ts))
+    r0 = roll(have["reference"])
     for n, ms in have.items():
         if len(ms) < 2:
             continue
@@ -200,7 +226,10 @@ def ensemble_table(ens, done, cost, stopped=()):
             e = nrmse(g, m[k], g0, m0[k])
             both = np.sqrt(np.interp(g0, g, se[k]) ** 2 + s0[k] ** 2)
             cols.append(f"{e:.4f} +- {np.sqrt(np.mean(both ** 2)) / np.max(np.abs(m0[k])):.4f}")
-        out.append(f"| {n} | {', '.join(ms)} | {c:.0f} | {c0 / c:.1f} | {cols[0]} | {cols[1]} |\n")
+        r = roll(ms)
+        later = "-" if n == "reference" else f"{r[0] - r0[0]:.1f} +- {np.hypot(r[1], r0[1]):.1f}"
+        out.append(f"| {n} | {', '.join(ms)} | {c:.0f} | {c0 / c:.1f} | {cols[0]} | {cols[1]} | "
+                   f"{r[0]:.1f} +- {r[1]:.1f} | {later} |\n")
     return "".join(out)
 
 

@@ -2,7 +2,7 @@
 """Run the fidelity ladder: named beds and releases, each release on a named bed.
 
 usage:
-  fidelity.py run LADDER.toml [--out DIR] [--parallel N] [--dry-run]
+  fidelity.py run LADDER.toml [--out DIR] [--parallel N] [--dry-run] [--retry]
 
 LADDER.toml (sweeps/fidelity.toml) holds `scale`, `parallel`, `other_references`
 (runs every run is also compared with), [ensembles] (name = [runs]: one
@@ -19,9 +19,12 @@ of runs (put the longest first): a release starts once its bed exists, and a
 bed starts when the first run still waiting for it comes up in that order. Resume as in sweep.py: a job works in
 DIR/beds/NAME.partial or DIR/runs/NAME.partial and is renamed once its outputs
 read as valid; rerunning skips finished jobs, resumes a partial release from
-its newer restart file (the cut run's log kept as log.release.cut-K) and
-redoes other partial jobs. Failed
-jobs are reported with their log's error line and do not stop the others.
+its newer restart file (the cut run's log kept as log.release.cut-K), a
+partial bed from the newer of its pour restart files that LAMMPS reads through
+(log.pour.cut-K), and redoes other partial jobs. Failed
+jobs are reported with their log's error line and do not stop the others; a
+job that failed with an ERROR line on the same commit is not retried (it
+would fail again: the runs are deterministic) unless --retry is given.
 DIR/manifest.json records every job's variables, status, wall time, LAMMPS
 version and git commit. A job still running under an earlier invocation
 (the pid in its .partial/owner is alive) is waited for, not restarted.
@@ -38,8 +41,8 @@ import tomllib
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from sweep import (bed_valid, drop_resume_files, git_commit, last_error, lmp_vars, resume_point,  # noqa: E402
-                   run_valid, set_aside_cut_log)
+from sweep import (bed_valid, drop_resume_files, git_commit, last_error, lmp_vars,  # noqa: E402
+                   pour_resume_point, resume_point, run_valid, set_aside_cut_log)
 
 META = ("bed", "axis", "label", "against")
 # check: a run that repeats a rung on another bed (in the table, not in the
@@ -136,10 +139,19 @@ class Adopted:
             return 0
 
 
+def failed_before(job, commit):
+    """The manifest's job failed with its log's ERROR line on this commit (a
+    clean one): it would fail again, the runs being deterministic. A job
+    killed, or failed on another or a modified commit, is tried again."""
+    return (job.get("status") == "failed" and str(job.get("error", "")).startswith("ERROR")
+            and job.get("commit") == commit and not commit.endswith("-dirty") and commit != "unknown")
+
+
 class Ladder:
-    def __init__(self, d, out, parallel=None):
+    def __init__(self, d, out, parallel=None, retry=False):
         self.d, self.dir = d, os.path.abspath(out)
         self.parallel = parallel or d["parallel"]
+        self.retry = retry
         self.lmp = os.environ.get("LMP", "lmp")
         self.manifest = {"ladder": d["name"], "definition": d["path"], "git_commit": git_commit(), "jobs": {}}
         try:    # the jobs of earlier invocations stay on record
@@ -154,8 +166,10 @@ class Ladder:
     def run_dir(self, name):
         return os.path.join(self.dir, "runs", name)
 
-    def bed_command(self, name, work):
+    def bed_command(self, name, work, pour_from=None):
         v = {"scale": self.d["scale"], **self.d["beds"][name], "out": work}
+        if pour_from:    # a pour cut off: on from its restart file
+            v["resume"] = pour_from
         return [self.lmp, "-in", "in.pour", "-log", os.path.join(work, "log.pour"), "-screen", "none"] + lmp_vars(v)
 
     def run_command(self, name, work):
@@ -212,6 +226,14 @@ class Ladder:
         beds = [b for b in beds if b in needed]
         running, failed, t0 = {}, [], time.time()
         env = dict(os.environ, HELESHAW_COMMIT=git_commit())
+        for kind, names in (("bed", beds), ("run", runs)):
+            for name in list(names):
+                job = self.manifest["jobs"].get(f"{kind}/{name}", {})
+                if not self.retry and failed_before(job, env["HELESHAW_COMMIT"]):
+                    names.remove(name)
+                    failed.append(name)
+                    print(f"[fidelity] {kind} {name} failed on this commit before ({job['error']}): "
+                          "not retried (--retry runs it again)", flush=True)
         # jobs still running under an earlier invocation (their .partial holds
         # the live lmp's pid): adopted, waited for, not restarted
         for kind, names, path in (("bed", beds, self.bed_dir), ("run", runs, self.run_dir)):
@@ -237,18 +259,26 @@ class Ladder:
                     busy_beds.add(name)
                     final, cmd = self.bed_dir(name), self.bed_command
                 work = final + ".partial"
-                resume = set_aside_cut_log(work) if kind == "run" else None
+                if kind == "run":
+                    resume = set_aside_cut_log(work)
+                    command = cmd(name, work)
+                else:
+                    resume = os.path.isdir(work) and pour_resume_point(work, self.lmp)
+                    if resume:
+                        set_aside_cut_log(work, "log.pour", resume)
+                    command = cmd(name, work, resume)
                 if resume:
-                    print(f"[fidelity] run {name}: resuming from {resume}", flush=True)
+                    print(f"[fidelity] {kind} {name}: resuming from {resume}", flush=True)
                 else:
                     shutil.rmtree(work, ignore_errors=True)
                     os.makedirs(work)
-                proc = subprocess.Popen(cmd(name, work), cwd=os.path.join(ROOT, "inputs"), env=env,
+                proc = subprocess.Popen(command, cwd=os.path.join(ROOT, "inputs"), env=env,
                                         stdout=subprocess.DEVNULL, stderr=open(os.path.join(work, "stderr"), "w"))
                 with open(os.path.join(work, "owner"), "w") as f:
                     f.write(f"{proc.pid}\n")
                 running[proc] = (kind, name)
-                self.record(f"{kind}/{name}", status="running", command=cmd(name, work), start=time.time())
+                self.record(f"{kind}/{name}", status="running", command=command, start=time.time(),
+                            commit=env["HELESHAW_COMMIT"])
                 print(f"[fidelity] start {kind} {name}", flush=True)
             if not running:  # runs left whose beds failed
                 for r in runs:
@@ -290,13 +320,14 @@ def main(argv=None):
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "fidelity"))
     ap.add_argument("--parallel", type=int, default=None)
     ap.add_argument("--dry-run", action="store_true")
+    ap.add_argument("--retry", action="store_true", help="run again jobs that failed on this commit")
     a = ap.parse_args(argv)
     try:
         d = load(a.definition)
     except (OSError, ValueError, tomllib.TOMLDecodeError) as e:
         print(f"fidelity: bad definition: {e}", file=sys.stderr)
         return 2
-    lad = Ladder(d, a.out, a.parallel)
+    lad = Ladder(d, a.out, a.parallel, a.retry)
     return lad.dry_run() if a.dry_run else lad.execute()
 
 

@@ -21,9 +21,12 @@ only once its outputs are complete and valid, so rerunning the command skips
 finished runs and never overwrites a good result. A partial run goes on from
 where it was cut off: its bed, if poured, is kept, and its release resumes
 from the newer of its restart files (in.release writes one every restart_dt,
-0.01 s; -var resume), the earlier log kept as log.release.cut-K; a partial run
-with neither is redone. Killing a sweep loses at most restart_dt of each release
-in flight, and a bed being poured. A finished run whose outputs no longer read
+0.01 s; -var resume), the earlier log kept as log.release.cut-K; a pour cut
+off goes on the same way from the newer of its restart files that LAMMPS reads
+through (in.pour writes one every restart_every steps), its log kept as
+log.pour.cut-K; a partial run with none of these is redone. Killing a sweep
+loses at most restart_dt of each release in flight and restart_every steps of
+each pour. A finished run whose outputs no longer read
 as valid (corrupted) is moved aside to RUN.bad-N and redone. With --only I
 (one task of a job array) only run I's files are touched.
 
@@ -34,10 +37,12 @@ default parameters and the release switches them and relaxes the bed first
 
 Manifest: DIR/NAME/manifest.json, rewritten after every run: for each run its
 parameters, seed, status, wall time, paths, LAMMPS version and git commit, and
-for a failed run the error line of its log. Exit status 0 only if all runs
+for a failed run the error line of its log. Tasks of a job array (--only) take
+turns (a lock file) and each changes only its own run's record. Exit status 0 only if all runs
 succeeded.
 """
 import argparse
+import fcntl
 import itertools
 import json
 import os
@@ -180,11 +185,46 @@ def resume_point(work):
     return best[1] if best else None
 
 
-def set_aside_cut_log(work, name="log.release"):
-    """Before a release resumes in work: its cut run's log becomes NAME.cut-K
-    (the next free K), so the resumed run's log does not overwrite it. Returns
-    the restart file it resumes from, or None (nothing to resume)."""
-    resume = resume_point(work)
+def restart_readable(lmp, path):
+    """LAMMPS reads the restart file at path through: a file cut off while being
+    written stops read_restart ("Incomplete or corrupted LAMMPS restart file")."""
+    try:
+        return subprocess.run([lmp, "-log", "none", "-screen", "none"], input=f'read_restart "{path}"\n',
+                              text=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                              timeout=600).returncode == 0
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+
+
+def pour_resume_point(work, lmp):
+    """The newer of a pour's periodic restart files in work (pour.restart.a or
+    .b, in.pour's restart_every) that LAMMPS reads through, else the older one
+    if it does, or None. A pour has no .rigid file to date its restart files, so
+    each is read by LAMMPS itself (about a second)."""
+    files = [os.path.join(work, f"pour.restart.{s}") for s in ("a", "b")]
+    files = sorted((f for f in files if os.path.exists(f)), key=os.path.getmtime, reverse=True)
+    return next((f for f in files if restart_readable(lmp, f)), None)
+
+
+def has_pour_restart(work):
+    return any(os.path.exists(os.path.join(work, f"pour.restart.{s}")) for s in ("a", "b"))
+
+
+def drop_pour_resume_files(work):
+    for s in ("a", "b"):
+        try:
+            os.remove(os.path.join(work, f"pour.restart.{s}"))
+        except OSError:
+            pass
+
+
+def set_aside_cut_log(work, name="log.release", resume=None):
+    """Before a run resumes in work: its cut run's log NAME becomes NAME.cut-K
+    (the next free K), so the resumed run's log does not overwrite it. resume:
+    the restart file it goes on from (default: a release's, resume_point).
+    Returns that file, or None (nothing to resume)."""
+    if resume is None:
+        resume = resume_point(work)
     log = os.path.join(work, name)
     if resume and os.path.exists(log):
         k = 1
@@ -195,10 +235,11 @@ def set_aside_cut_log(work, name="log.release"):
 
 
 def drop_resume_files(done):
-    """A finished release needs its periodic restart files no more (the last
-    one, release.restart, stays: a larger maxtime goes on from it)."""
+    """A finished run needs its periodic restart files no more (the last
+    one, release.restart, stays: a larger maxtime goes on from it; so does
+    bed.restart)."""
     for s in ("a", "b"):
-        for f in (f"release.restart.{s}", f"release.restart.{s}.rigid"):
+        for f in (f"release.restart.{s}", f"release.restart.{s}.rigid", f"pour.restart.{s}"):
             try:
                 os.remove(os.path.join(done, f))
             except OSError:
@@ -226,6 +267,7 @@ class Sweep:
         self.commit = git_commit()
         self.manifest_path = os.path.join(self.dir, "manifest.json")
         self.records = {}
+        self.only = None    # --only I: the one run this process may touch
 
     # -- commands of one run ----------------------------------------------------
     def command(self, deck, extra, log):
@@ -237,8 +279,9 @@ class Sweep:
     def pour_vars(self, seed, params, out):
         return {"scale": self.d["scale"], "seed": seed, **self.d["fixed"], **self.d["pour"], **params, "out": out}
 
-    def script(self, run, work):
-        """One run as a shell command line: pour (per_run policy) then release."""
+    def script(self, run, work, pour_from=None):
+        """One run as a shell command line: pour (per_run policy) then release.
+        pour_from: a restart file of the run's cut pour to go on from."""
         steps = []
         if self.d["bed_policy"] == "per_seed":
             bed = os.path.join(self.dir, "beds", f"seed{run['seed']}")
@@ -246,9 +289,10 @@ class Sweep:
             bed = work
         else:
             bed = work
-            steps.append(" ".join(map(sh, self.command(
-                "in.pour", lmp_vars(self.pour_vars(run["seed"], run["params"], work)),
-                os.path.join(work, "log.pour")))))
+            pour = self.pour_vars(run["seed"], run["params"], work)
+            if pour_from:
+                pour["resume"] = pour_from
+            steps.append(" ".join(map(sh, self.command("in.pour", lmp_vars(pour), os.path.join(work, "log.pour")))))
         rel = {"scale": self.d["scale"], **self.d["fixed"], **self.d["release"], **run["params"],
                "bed": bed, "out": work}
         resume = resume_point(work)
@@ -259,14 +303,33 @@ class Sweep:
 
     # -- the manifest --------------------------------------------------------------
     def write_manifest(self):
-        doc = {"name": self.d["name"], "definition": self.d["path"], "scale": self.d["scale"],
-               "bed_policy": self.d["bed_policy"], "ranks": self.d["ranks"], "git_commit": self.commit,
-               "lammps": "20250204", "updated": time.strftime("%Y-%m-%dT%H:%M:%S"),
-               "runs": [self.records[r["id"]] for r in self.runs]}
-        tmp = self.manifest_path + ".tmp"
-        with open(tmp, "w") as f:
-            json.dump(doc, f, indent=1)
-        os.replace(tmp, self.manifest_path)
+        """Rewrite the manifest. One task of a job array (--only) holds the
+        manifest's lock while it reads it back and writes it with only its own
+        run's record changed: the other tasks' records are theirs."""
+        os.makedirs(self.dir, exist_ok=True)
+        with open(self.manifest_path + ".lock", "w") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+            records = dict(self.records)
+            if self.only is not None:
+                mine = self.runs[self.only]["id"]
+                for r in self.read_manifest().get("runs", []):
+                    if r.get("id") in records and r["id"] != mine:
+                        records[r["id"]] = r
+            doc = {"name": self.d["name"], "definition": self.d["path"], "scale": self.d["scale"],
+                   "bed_policy": self.d["bed_policy"], "ranks": self.d["ranks"], "git_commit": self.commit,
+                   "lammps": "20250204", "updated": time.strftime("%Y-%m-%dT%H:%M:%S"),
+                   "runs": [records[r["id"]] for r in self.runs]}
+            tmp = f"{self.manifest_path}.tmp{os.getpid()}"
+            with open(tmp, "w") as f:
+                json.dump(doc, f, indent=1)
+            os.replace(tmp, self.manifest_path)
+
+    def read_manifest(self):
+        try:
+            with open(self.manifest_path) as f:
+                return json.load(f)
+        except (OSError, ValueError):
+            return {}
 
     def record(self, run, status, wall=None, error=None):
         path = os.path.join(self.dir, run["id"])
@@ -286,13 +349,11 @@ class Sweep:
         """Status of every run; partial runs without a bed or restart file to go
         on from, and corrupted ones, cleared for a redo (only run `only`'s, if given)."""
         os.makedirs(self.dir, exist_ok=True)
-        old = {}
-        if os.path.exists(self.manifest_path):
-            try:
-                with open(self.manifest_path) as f:
-                    old = {r["id"]: r for r in json.load(f)["runs"]}
-            except (OSError, ValueError, KeyError):
-                old = {}
+        self.only = only
+        try:
+            old = {r["id"]: r for r in self.read_manifest().get("runs", [])}
+        except (TypeError, KeyError):
+            old = {}
         todo = []
         for k, run in enumerate(self.runs):
             path = os.path.join(self.dir, run["id"])
@@ -300,7 +361,8 @@ class Sweep:
                 self.record(run, "done" if run_valid(path) else "pending")
                 continue
             partial = path + ".partial"
-            if not (resume_point(partial) or (self.d["bed_policy"] == "per_run" and bed_valid(partial))):
+            if not (resume_point(partial) or (self.d["bed_policy"] == "per_run"
+                                              and (bed_valid(partial) or has_pour_restart(partial)))):
                 shutil.rmtree(partial, ignore_errors=True)
             if os.path.isdir(path) and run_valid(path):
                 self.record(run, "done", wall=old.get(run["id"], {}).get("wall_time_s"))
@@ -314,8 +376,8 @@ class Sweep:
             todo.append(run)
         beds = os.path.join(self.dir, "beds")
         if os.path.isdir(beds) and only is None:
-            for b in os.listdir(beds):
-                if b.endswith(".partial"):
+            for b in os.listdir(beds):    # a cut pour with a restart file goes on (pour_beds)
+                if b.endswith(".partial") and not has_pour_restart(os.path.join(beds, b)):
                     shutil.rmtree(os.path.join(beds, b), ignore_errors=True)
         self.write_manifest()
         return todo
@@ -343,10 +405,13 @@ class Sweep:
                 run = queue.pop(0)
                 work = os.path.join(self.dir, run["id"]) + ".partial"
                 os.makedirs(work, exist_ok=True)
+                pour_from = self.resume_pour(run["id"], work) \
+                    if self.d["bed_policy"] == "per_run" and not bed_valid(work) else None
                 resume = set_aside_cut_log(work)
                 if resume:
                     print(f"[{self.d['name']}] {run['id']}: resuming from {resume}", flush=True)
-                proc = subprocess.Popen(["bash", "-c", self.script(run, work)], cwd=os.path.join(ROOT, "inputs"),
+                proc = subprocess.Popen(["bash", "-c", self.script(run, work, pour_from)],
+                                        cwd=os.path.join(ROOT, "inputs"),
                                         stdout=subprocess.DEVNULL, stderr=open(os.path.join(work, "stderr"), "w"))
                 running[proc] = (run, work, time.time())
                 self.record(run, "running")
@@ -382,6 +447,18 @@ class Sweep:
             print(f"  not done: {r['id']}: {r.get('error', r['status'])}")
         return 0 if not bad else 1
 
+    def resume_pour(self, what, work):
+        """A pour cut off in work: the restart file to go on from, its log set
+        aside as log.pour.cut-K; or None, its unreadable restart files removed
+        (the pour starts over)."""
+        pour_from = pour_resume_point(work, self.lmp)
+        if pour_from:
+            set_aside_cut_log(work, "log.pour", pour_from)
+            print(f"[{self.d['name']}] {what}: resuming the pour from {pour_from}", flush=True)
+        else:
+            drop_pour_resume_files(work)
+        return pour_from
+
     def pour_beds(self, todo):
         """per_seed: one bed per seed, poured before the releases that share it."""
         seeds = sorted({r["seed"] for r in todo})
@@ -390,12 +467,15 @@ class Sweep:
             if bed_valid(bed):
                 continue
             partial = bed + ".partial"
-            shutil.rmtree(partial, ignore_errors=True)
-            os.makedirs(partial)
-            rc = subprocess.run(self.command("in.pour", lmp_vars(self.pour_vars(s, {}, partial)),
-                                             os.path.join(partial, "log.pour")),
+            os.makedirs(partial, exist_ok=True)
+            pour = self.pour_vars(s, {}, partial)
+            pour_from = self.resume_pour(f"bed for seed {s}", partial)
+            if pour_from:
+                pour["resume"] = pour_from
+            rc = subprocess.run(self.command("in.pour", lmp_vars(pour), os.path.join(partial, "log.pour")),
                                 cwd=os.path.join(ROOT, "inputs"), stdout=subprocess.DEVNULL).returncode
             if rc == 0 and bed_valid(partial):
+                drop_pour_resume_files(partial)
                 shutil.rmtree(bed, ignore_errors=True)
                 os.rename(partial, bed)
             else:

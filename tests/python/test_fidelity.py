@@ -310,3 +310,62 @@ def test_report_compares_the_means_of_ensembles(ladder, tmp_path):
     assert row[3].strip() == "260" and row[4].strip() == "1.0"
     ref = next(line for line in lines if line.startswith("| reference | reference, preset |")).split("|")
     assert ref[5].strip() == f"- (+- {0.0005 / (zr.max() + 0.0005):.4f})"
+    # the roll-off: x = 0.2 (t - 0.05), largest 20 mm; 20 % of it (4 mm) at 70 ms in both
+    # reference runs; in the pair at 70 ms and, 2 mm ahead, 60 ms: 65 +- 5, 5 ms sooner
+    assert ref[7].strip() == "70.0 +- 0.0" and ref[8].strip() == "-"
+    assert row[7].strip() == "65.0 +- 5.0" and row[8].strip() == "-5.0 +- 5.0"
+    assert fidelity_report.passing_time(t, xr, 1.0) != fidelity_report.passing_time(t, xr, 1.0)    # never: nan
+
+
+def test_a_job_that_failed_on_this_commit_is_not_retried(ladder, tmp_path, monkeypatch, capsys):
+    # the runs are deterministic: a failure with an ERROR line on the same clean
+    # commit would only fail again; killed, or on another or a modified commit, it is retried
+    err = "ERROR: fix dem/guard: overlap 0.9 of the smaller radius"
+    assert fidelity.failed_before({"status": "failed", "error": err, "commit": "abc"}, "abc")
+    assert not fidelity.failed_before({"status": "failed", "error": err, "commit": "abc"}, "def")
+    assert not fidelity.failed_before({"status": "failed", "error": err, "commit": "abc-dirty"}, "abc-dirty")
+    assert not fidelity.failed_before({"status": "failed", "error": err}, "abc")    # recorded before commits were
+    assert not fidelity.failed_before({"status": "failed", "commit": "abc",
+                                       "error": "no ERROR line (killed, or crashed without a message)"}, "abc")
+    assert not fidelity.failed_before({"status": "done", "commit": "abc"}, "abc")
+    toml, out, *_ = ladder
+    os.remove(out / "runs" / "preset" / "trajectory.dat")    # preset pending, and failed before
+    monkeypatch.setattr(fidelity, "git_commit", lambda: "abc")
+    monkeypatch.setenv("LMP", "/bin/false")
+    lad = fidelity.Ladder(fidelity.load(str(toml)), out)
+    lad.record("run/preset", status="failed", error=err, commit="abc")
+    assert fidelity.Ladder(fidelity.load(str(toml)), out).execute() == 1
+    said = capsys.readouterr().out
+    assert f"run preset failed on this commit before ({err}): not retried" in said
+    assert "start run preset" not in said
+    assert fidelity.Ladder(fidelity.load(str(toml)), out, retry=True).execute() == 1
+    assert "start run preset" in capsys.readouterr().out
+
+
+def test_a_bed_cut_off_goes_on_from_its_pour_restart_file(tmp_path):
+    # with the real LAMMPS: a bed whose pour was cut off (a pour restart file
+    # and the cut log in its .partial) is poured on from the file, not anew
+    lmp = os.environ.get("HELESHAW_LMP", os.path.join(ROOT, "build", "bin", "lmp"))
+    if not os.path.exists(lmp):
+        pytest.skip("no built lmp")
+    out = tmp_path / "out"
+    work = out / "beds" / "b1.partial"
+    work.mkdir(parents=True)
+    r = subprocess.run([lmp, "-in", "in.pour", "-var", "scale", "tiny", "-var", "out", str(work),
+                        "-var", "maxtime", "2e-4", "-log", "none", "-screen", "none"],
+                       cwd=os.path.join(ROOT, "inputs"))
+    assert r.returncode == 2    # stopped unsettled: pour.restart, as a periodic file would be
+    os.rename(work / "pour.restart", work / "pour.restart.a")
+    (work / "log.pour").write_text("Loop time of 3 on 1 procs for 10 steps with 5 atoms\n")
+    toml = tmp_path / "l.toml"
+    toml.write_text('name = "t"\nscale = "tiny"\nparallel = 1\n[beds.b1]\nseed = 1\n'
+                    '[runs.reference]\nbed = "b1"\naxis = "reference"\nmaxtime = 0.002\n')
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "sweeps", "fidelity.py"), "run", str(toml),
+                        "--out", str(out)], capture_output=True, text=True, timeout=600,
+                       env=dict(os.environ, LMP=lmp))
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert f"bed b1: resuming from {work}/pour.restart.a" in r.stdout
+    bed = out / "beds" / "b1"
+    assert (bed / "log.pour.cut-1").read_text().startswith("Loop time of 3")
+    assert "Reading restart file" in (bed / "log.pour").read_text()
+    assert fidelity.bed_valid(str(bed)) and fidelity.run_valid(str(out / "runs" / "reference"))

@@ -202,3 +202,89 @@ def test_a_release_cut_off_resumes_from_its_restart_file(tmp_path):
     # done: the periodic restart files go, the last one stays
     assert not [f for f in os.listdir(final) if f.startswith(("release.restart.a", "release.restart.b"))]
     assert os.path.exists(os.path.join(final, "release.restart"))
+
+
+@needs_lmp
+def test_a_pour_cut_off_goes_on_from_its_newest_readable_restart_file(tmp_path):
+    # one run; killed while its bed is being poured (restart files every 2000
+    # steps of the tiny pour's ~96,000); the rerun goes on from the newer file
+    # rather than pouring anew, keeps the cut log, and ends with the whole bed
+    p = tmp_path / "cutpour.toml"
+    p.write_text(TINY.replace("seeds = [1, 2]", "seeds = [1]").replace("mu = [0.1, 0.5]", "mu = [0.5]")
+                 + "[pour]\nrestart_every = 2000\n")
+    out = str(tmp_path / "out")
+    work = os.path.join(out, "tiny", "mu0.5_seed1.partial")
+    proc = subprocess.Popen([sys.executable, SWEEP, "run", str(p), "--out", out],
+                            stdout=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 600
+    while time.time() < deadline and not os.path.exists(os.path.join(work, "pour.restart.b")):
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert os.path.exists(os.path.join(work, "pour.restart.b")), "no pour restart file before the deadline"
+    assert not os.path.exists(os.path.join(work, "bed.restart")), "the pour ended before the kill"
+    cut_log = open(os.path.join(work, "log.pour")).read()
+
+    r = sweep(str(p), out)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "mu0.5_seed1: resuming the pour from " in r.stdout
+    final = os.path.join(out, "tiny", "mu0.5_seed1")
+    assert open(os.path.join(final, "log.pour.cut-1")).read() == cut_log    # the cut pour's log kept
+    log = open(os.path.join(final, "log.pour")).read()
+    assert "Reading restart file" in log
+    # the resumed pour's first thermo row is at a restart file's step, not at 0
+    rows = [l.split() for l in log.splitlines()]
+    first = next(int(w[0]) for w in rows if len(w) == 7 and w[0].isdigit())
+    assert first > 0 and first % 2000 == 0, first
+    sys.path.insert(0, os.path.join(ROOT, "analysis"))
+    import readers
+    assert readers.read_summary(os.path.join(final, "bed.summary"))["grains"] == 600    # tiny: all in
+    assert manifest(out)["runs"][0]["status"] == "done"
+    assert not [f for f in os.listdir(final) if f.startswith("pour.restart.")]
+
+
+@needs_lmp
+def test_a_pour_restart_file_cut_while_written_is_passed_over(tmp_path):
+    # the newer file truncated (as by a kill inside write_restart): LAMMPS
+    # refuses it, so the older complete one is taken; neither readable: none
+    sys.path.insert(0, os.path.join(ROOT, "sweeps"))
+    import sweep as sw
+    r = subprocess.run([LMP, "-in", "in.pour", "-var", "scale", "tiny", "-var", "out", str(tmp_path),
+                        "-var", "maxtime", "2e-4", "-log", "none", "-screen", "none"],
+                       cwd=os.path.join(ROOT, "inputs"))
+    assert r.returncode == 2    # stopped unsettled, pour.restart written
+    good = (tmp_path / "pour.restart").read_bytes()
+    (tmp_path / "pour.restart.a").write_bytes(good)
+    time.sleep(0.02)
+    (tmp_path / "pour.restart.b").write_bytes(good[: len(good) - 8])
+    assert os.path.getmtime(tmp_path / "pour.restart.b") > os.path.getmtime(tmp_path / "pour.restart.a")
+    assert sw.pour_resume_point(str(tmp_path), LMP) == str(tmp_path / "pour.restart.a")
+    (tmp_path / "pour.restart.a").write_bytes(good[:1000])
+    assert sw.pour_resume_point(str(tmp_path), LMP) is None
+    assert sw.pour_resume_point(str(tmp_path / "nothing"), LMP) is None
+
+
+@needs_lmp
+def test_job_array_tasks_keep_each_others_records(tmp_path):
+    # two tasks of a job array (--only 0, --only 1) in the same manifest: the one
+    # that ends last must not write back the other's record as it read it at
+    # its start ("pending"): both runs read as done in the end
+    p = tmp_path / "array.toml"
+    p.write_text(TINY.replace("seeds = [1, 2]", "seeds = [1]").replace("mu = [0.1, 0.5]", "N = [200, 1200]"))
+    out = str(tmp_path / "out")
+    long = subprocess.Popen([sys.executable, SWEEP, "run", str(p), "--out", out, "--only", "1"],
+                            stdout=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 600
+    while time.time() < deadline:
+        try:
+            if manifest(out)["runs"][1]["status"] == "running":
+                break
+        except (OSError, ValueError, KeyError, IndexError):
+            pass
+        time.sleep(0.05)
+    short = sweep(str(p), out, "--only", "0")
+    assert short.returncode == 0, short.stdout + short.stderr
+    assert long.poll() is None, "the 1200-grain run ended before the 200-grain one: no overlap to test"
+    assert [r["status"] for r in manifest(out)["runs"]] == ["done", "running"]
+    assert long.wait(timeout=600) == 0
+    assert [r["status"] for r in manifest(out)["runs"]] == ["done", "done"]
