@@ -44,7 +44,8 @@ Writes OUTDIR/fidelity.csv (analysis/error_vs_cost.py's columns),
 OUTDIR/fidelity.md (the table), OUTDIR/fidelity.png (error against cost,
 log-log), the same against each of `other_references` that ran as long as
 the reference (OUTDIR/fidelity_vs_NAME.csv and .png; full-length runs only)
-and OUTDIR/fidelity_curves.png (the curves).
+OUTDIR/fidelity_curves.png (the curves) and OUTDIR/fidelity_rolloff.png (when
+each run's x passes 20 % of the reference's, against its E).
 """
 import argparse
 import re
@@ -184,6 +185,47 @@ def passing_time(t, x, level):
     return float(t[k - 1] + (level - x[k - 1]) * (t[k] - t[k - 1]) / (x[k] - x[k - 1]))
 
 
+def roll_level(ens, done, stopped=()):
+    """x at which the roll-off is timed: ROLL_LEVEL of the largest x of the
+    reference ensemble's mean (of the reference run without ensembles)."""
+    members = [m for m in ens.get("reference", []) if m in done and m not in stopped]
+    if len(members) >= 2:
+        return ROLL_LEVEL * float(np.max(ensemble_means(members, done)[1][1]))
+    return ROLL_LEVEL * float(np.max(done["reference"][2]))
+
+
+def rolloff_plot(runs, done, stopped, level, path):
+    """Roll-off time (x passes level) of every full-length run of the E, bed,
+    safety and check axes against its E, one colour per bed seed: the E trend
+    next to the bed-to-bed and round-off scatter. Returns {run: ms}."""
+    times = {}
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
+    def seed_of(meta):
+        v = meta.get("seed", "?")
+        return f"{v:g}" if isinstance(v, float) else str(v)
+    seeds, labelled = sorted({seed_of(done[n][3]) for n in done}), set()
+    for n, (t, _, x, meta) in done.items():
+        if n in stopped or t[-1] < done["reference"][0][-1] - 0.005 or \
+                runs[n]["axis"] not in ("reference", "E", "bed", "safety", "scatter", "check", "roundoff"):
+            continue
+        ms = passing_time(t, x, level) * 1e3
+        if not np.isfinite(ms):
+            continue
+        times[n] = ms
+        seed = seed_of(meta)
+        ax.plot(float(meta.get("E", np.nan)), ms, "o", color=f"C{seeds.index(seed) % 10}",
+                ms=8 if n in ("reference", "paperbed") else 5,
+                label=None if seed in labelled else f"bed seed {seed}")
+        labelled.add(seed)
+    ax.set_xscale("log")
+    ax.set_xlabel("E of the release (Pa)")
+    ax.set_ylabel(f"roll-off: x passes {level * 1e3:.1f} mm (ms)")
+    ax.legend(fontsize=8)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return times
+
+
 def ensemble_table(ens, done, cost, stopped=()):
     """Each ensemble's mean curves against the reference ensemble's: NRMSE of the
     means, and for scale the standard error of that difference (RMS over time of
@@ -207,7 +249,7 @@ def ensemble_table(ens, done, cost, stopped=()):
            "| ensemble | runs | CPU s per run | reference / it | NRMSE z | NRMSE x | roll-off (ms) | later (ms) |\n"
            "| --- | --- | --- | --- | --- | --- | --- | --- |\n"]
     c0 = np.mean([sum(cost[m]) for m in have["reference"]])
-    level = ROLL_LEVEL * np.max(m0[1])
+    level = roll_level(ens, done, stopped)
 
     def roll(ms):
         ts = np.array([passing_time(done[m][0], done[m][2], level) for m in ms]) * 1e3
@@ -352,6 +394,10 @@ def report(d, src, outdir):
                 f"z {sc[0]:.4f}, x {sc[1]:.4f}.\n")
         f.write(target(runs, done, cost, stopped, ["reference"] + [o for o in others if o in done]))
         f.write(ensemble_table(ensembles(d), done, cost, stopped))
+        level = roll_level(ensembles(d), done, stopped)
+        times = rolloff_plot(runs, done, stopped, level, os.path.join(outdir, "fidelity_rolloff.png"))
+        f.write(f"\nRoll-off time of each run (x passes {level * 1e3:.2f} mm; `fidelity_rolloff.png`), ms: "
+                + ", ".join(f"{n} {v:.1f}" for n, v in sorted(times.items(), key=lambda kv: (kv[1], kv[0]))) + ".\n")
     png = error_vs_cost.plot(error_vs_cost.read_table(csv), os.path.join(outdir, "fidelity.png"),
                              speedup=TARGET_SPEEDUP)
     # and against each other reference: fidelity_vs_NAME.csv and .png

@@ -315,6 +315,10 @@ def test_report_compares_the_means_of_ensembles(ladder, tmp_path):
     assert ref[7].strip() == "70.0 +- 0.0" and ref[8].strip() == "-"
     assert row[7].strip() == "65.0 +- 5.0" and row[8].strip() == "-5.0 +- 5.0"
     assert fidelity_report.passing_time(t, xr, 1.0) != fidelity_report.passing_time(t, xr, 1.0)    # never: nan
+    # and run by run, at the same 4 mm, with its plot; the 0.05 s run is too short to be timed
+    each = next(line for line in lines if line.startswith("Roll-off time of each run (x passes 4.00 mm"))
+    assert each.endswith("ms: preset-seed2 60.0, preset 70.0, reference 70.0.")
+    assert os.path.getsize(tmp_path / "rep" / "fidelity_rolloff.png") > 0
 
 
 def test_a_job_that_failed_on_this_commit_is_not_retried(ladder, tmp_path, monkeypatch, capsys):
