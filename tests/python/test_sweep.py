@@ -27,6 +27,24 @@ maxtime = 0.004
 """
 
 
+# one run of the tiny sweep: mu0.5_seed1
+ONE_RUN = TINY.replace("seeds = [1, 2]", "seeds = [1]").replace("mu = [0.1, 0.5]", "mu = [0.5]")
+
+
+def kill_once_there(defn, out, path, after=0.0):
+    """Start the sweep, kill it (its whole process group) once path exists and
+    `after` s more have passed; returns whether path appeared within 10 minutes."""
+    proc = subprocess.Popen([sys.executable, SWEEP, "run", defn, "--out", out],
+                            stdout=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 600
+    while time.time() < deadline and not os.path.exists(path):
+        time.sleep(0.02)
+    time.sleep(after)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    return os.path.exists(path)
+
+
 def sweep(defn, out, *args, **kw):
     return subprocess.run([sys.executable, SWEEP, "run", defn, "--out", out, *args],
                           capture_output=True, text=True, **kw)
@@ -100,8 +118,7 @@ def test_tiny_sweep_end_to_end_then_resume_and_redo(definition, tmp_path):
 def test_failed_run_is_recorded_and_the_exit_status_says_so(tmp_path):
     p = tmp_path / "fail.toml"
     # a box 2 cm high cannot hold the pour zone: the pour stops with its error
-    p.write_text(TINY.replace("seeds = [1, 2]", "seeds = [1]").replace("mu = [0.1, 0.5]", "mu = [0.5]")
-                 + "[pour]\nheight = 0.02\n")
+    p.write_text(ONE_RUN + "[pour]\nheight = 0.02\n")
     out = str(tmp_path / "out")
     r = sweep(str(p), out)
     assert r.returncode == 1
@@ -166,19 +183,13 @@ def test_a_release_cut_off_resumes_from_its_restart_file(tmp_path):
     # one run; killed once its release has written a restart file; the rerun
     # keeps the bed, goes on from that file and leaves one trajectory to the end
     p = tmp_path / "cut.toml"
-    p.write_text(TINY.replace("seeds = [1, 2]", "seeds = [1]").replace("mu = [0.1, 0.5]", "mu = [0.5]")
+    p.write_text(ONE_RUN
                  .replace("maxtime = 0.004", "maxtime = 0.03\nrestart_dt = 0.005"))
     out = str(tmp_path / "out")
     work = os.path.join(out, "tiny", "mu0.5_seed1.partial")
-    proc = subprocess.Popen([sys.executable, SWEEP, "run", str(p), "--out", out],
-                            stdout=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.time() + 600
-    while time.time() < deadline and not os.path.exists(os.path.join(work, "release.restart.a.rigid")):
-        time.sleep(0.05)
-    time.sleep(0.5)    # on into the release past the file
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
-    assert os.path.exists(os.path.join(work, "release.restart.a.rigid")), "no restart file before the deadline"
+    # 0.5 s on into the release past the file
+    assert kill_once_there(str(p), out, os.path.join(work, "release.restart.a.rigid"), after=0.5), \
+        "no restart file before the deadline"
     assert not os.path.exists(os.path.join(out, "tiny", "mu0.5_seed1")), "the run ended before the kill"
     bed_stamp = os.path.getmtime(os.path.join(work, "bed.restart"))
 
@@ -210,18 +221,10 @@ def test_a_pour_cut_off_goes_on_from_its_newest_readable_restart_file(tmp_path):
     # steps of the tiny pour's ~96,000); the rerun goes on from the newer file
     # rather than pouring anew, keeps the cut log, and ends with the whole bed
     p = tmp_path / "cutpour.toml"
-    p.write_text(TINY.replace("seeds = [1, 2]", "seeds = [1]").replace("mu = [0.1, 0.5]", "mu = [0.5]")
-                 + "[pour]\nrestart_every = 2000\n")
+    p.write_text(ONE_RUN + "[pour]\nrestart_every = 2000\n")
     out = str(tmp_path / "out")
     work = os.path.join(out, "tiny", "mu0.5_seed1.partial")
-    proc = subprocess.Popen([sys.executable, SWEEP, "run", str(p), "--out", out],
-                            stdout=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.time() + 600
-    while time.time() < deadline and not os.path.exists(os.path.join(work, "pour.restart.b")):
-        time.sleep(0.02)
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
-    assert os.path.exists(os.path.join(work, "pour.restart.b")), "no pour restart file before the deadline"
+    assert kill_once_there(str(p), out, os.path.join(work, "pour.restart.b")), "no pour restart file before the deadline"
     assert not os.path.exists(os.path.join(work, "bed.restart")), "the pour ended before the kill"
     cut_log = open(os.path.join(work, "log.pour")).read()
 
