@@ -45,7 +45,9 @@ OUTDIR/fidelity.md (the table), OUTDIR/fidelity.png (error against cost,
 log-log), the same against each of `other_references` that ran as long as
 the reference (OUTDIR/fidelity_vs_NAME.csv and .png; full-length runs only)
 OUTDIR/fidelity_curves.png (the curves) and OUTDIR/fidelity_rolloff.png (when
-each run's x passes 20 % of the reference's, against its E).
+each run's x passes 20 % of the reference's, against its E, with the least-squares
+line; fidelity.md states its slope and what a delay costs in x: the NRMSE of
+the yardstick's own x(t) delayed, per ms).
 """
 import argparse
 import re
@@ -217,6 +219,12 @@ def rolloff_plot(runs, done, stopped, level, path):
                 ms=8 if n in ("reference", "paperbed") else 5,
                 label=None if seed in labelled else f"bed seed {seed}")
         labelled.add(seed)
+    fit = rolloff_trend(runs, done, times)
+    if fit:
+        e = np.array([float(done[n][3]["E"]) for n in times])
+        g = np.geomspace(e.min(), e.max(), 20)
+        ax.plot(g, fit[0] * np.log10(g) + fit[2], "k--", lw=1,
+                label=f"{fit[0]:.1f} +- {fit[1]:.1f} ms per decade of E")
     ax.set_xscale("log")
     ax.set_xlabel("E of the release (Pa)")
     ax.set_ylabel(f"roll-off: x passes {level * 1e3:.1f} mm (ms)")
@@ -224,6 +232,26 @@ def rolloff_plot(runs, done, stopped, level, path):
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return times
+
+
+def rolloff_trend(runs, done, times):
+    """Least-squares line of roll-off time (ms) against log10 E over the timed
+    runs: (slope, its standard error, intercept), or None with fewer than three
+    runs or stiffnesses."""
+    e = np.array([float(done[n][3].get("E", np.nan)) for n in times])
+    ms = np.array(list(times.values()))
+    ok = np.isfinite(e) & (e > 0)
+    if ok.sum() < 3 or len(set(e[ok])) < 2:
+        return None
+    (a, b), cov = np.polyfit(np.log10(e[ok]), ms[ok], 1, cov=True)
+    return float(a), float(np.sqrt(cov[0, 0])), float(b)
+
+
+def shift_cost(t, x, ms=3.0):
+    """NRMSE of x(t) against itself delayed by `ms` ms, per ms of delay: what
+    a late roll-off costs on the x curve (linear for delays of a few ms)."""
+    late = np.interp(t - ms * 1e-3, t, x, left=x[0])
+    return nrmse(t, late, t, x) / ms
 
 
 def ensemble_table(ens, done, cost, stopped=()):
@@ -398,6 +426,16 @@ def report(d, src, outdir):
         times = rolloff_plot(runs, done, stopped, level, os.path.join(outdir, "fidelity_rolloff.png"))
         f.write(f"\nRoll-off time of each run (x passes {level * 1e3:.2f} mm; `fidelity_rolloff.png`), ms: "
                 + ", ".join(f"{n} {v:.1f}" for n, v in sorted(times.items(), key=lambda kv: (kv[1], kv[0]))) + ".\n")
+        fit = rolloff_trend(runs, done, times)
+        per_ms = {y: shift_cost(done[y][0], done[y][2]) for y in ["reference"] + [o for o in others if o in done]}
+        f.write("\nWhat a late roll-off costs in x: NRMSE per ms of delay of the curve, "
+                + ", ".join(f"{v:.4f} against `{y}` ({TARGET_NRMSE / v:.1f} ms for {TARGET_NRMSE})"
+                            for y, v in per_ms.items()) + ".")
+        if fit:
+            f.write(f" The roll-off comes {-fit[0]:.1f} +- {fit[1]:.1f} ms sooner per decade of E (least squares "
+                    f"over the {len(times)} runs timed), so x within {TARGET_NRMSE} of `reference` needs E within "
+                    f"{TARGET_NRMSE / per_ms['reference'] / max(-fit[0], 1e-9):.2f} decades of its E.")
+        f.write("\n")
     png = error_vs_cost.plot(error_vs_cost.read_table(csv), os.path.join(outdir, "fidelity.png"),
                              speedup=TARGET_SPEEDUP)
     # and against each other reference: fidelity_vs_NAME.csv and .png

@@ -373,3 +373,17 @@ def test_a_bed_cut_off_goes_on_from_its_pour_restart_file(tmp_path):
     assert (bed / "log.pour.cut-1").read_text().startswith("Loop time of 3")
     assert "Reading restart file" in (bed / "log.pour").read_text()
     assert fidelity.bed_valid(str(bed)) and fidelity.run_valid(str(out / "runs" / "reference"))
+
+
+def test_the_cost_of_a_late_roll_off_and_its_trend_in_E(ladder):
+    toml, out, t, zr, xr = ladder
+    # x = 0.2 (t - 0.05) on a 1 ms grid, delayed 3 ms: 0.6 mm low on the 98 rows from
+    # 53 ms on, 0.2 and 0.4 mm on the two before; RMSE over the 151 rows, over 20 mm, per ms
+    rmse = np.sqrt((98 * 0.0006 ** 2 + 0.0002 ** 2 + 0.0004 ** 2) / 151)
+    assert fidelity_report.shift_cost(t, xr) == pytest.approx(rmse / 0.02 / 3.0, rel=1e-6)
+    # roll-off 5 ms sooner per decade, exactly: slope -5, no error; one stiffness: no trend
+    done = {n: (None, None, None, {"E": e}) for n, e in (("a", 1e7), ("b", 1e8), ("c", 1e9))}
+    slope, se, icpt = fidelity_report.rolloff_trend({}, done, {"a": 80.0, "b": 75.0, "c": 70.0})
+    assert slope == pytest.approx(-5.0) and se == pytest.approx(0.0, abs=1e-9) and icpt == pytest.approx(115.0)
+    same = {n: (None, None, None, {"E": 5e7}) for n in "abc"}
+    assert fidelity_report.rolloff_trend({}, same, {"a": 80.0, "b": 75.0, "c": 70.0}) is None
