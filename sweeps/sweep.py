@@ -36,7 +36,8 @@ default parameters and the release switches them and relaxes the bed first
 (cheaper; in.release's relax).
 
 Manifest: DIR/NAME/manifest.json, rewritten after every run: for each run its
-parameters, seed, status, wall time, paths, LAMMPS version and git commit, and
+parameters, seed, status, wall time (of all its attempts, a cut one counted up to
+its files' last change: RUN/attempts), paths, LAMMPS version and git commit, and
 for a failed run the error line of its log. Tasks of a job array (--only) take
 turns (a lock file) and each changes only its own run's record. Exit status 0 only if all runs
 succeeded.
@@ -208,6 +209,35 @@ def pour_resume_point(work, lmp):
 
 def has_pour_restart(work):
     return any(os.path.exists(os.path.join(work, f"pour.restart.{s}")) for s in ("a", "b"))
+
+
+def start_attempt(work):
+    """Note in work/attempts that a run starts now, and return the wall time
+    its earlier attempts there took (s). An attempt cut off has a start line
+    and no end: it ended when its files last changed (the log is flushed at
+    every thermo row), and that time is written as its end before this one
+    starts."""
+    path = os.path.join(work, "attempts")
+    spent, start = 0.0, None
+    try:
+        with open(path) as f:
+            for line in f:
+                kind, _, v = line.partition(" ")
+                if kind == "start":
+                    start = float(v)
+                elif kind == "end" and start is not None:
+                    spent += float(v) - start
+                    start = None
+    except (OSError, ValueError):
+        pass
+    with open(path, "a") as f:
+        if start is not None:    # the last attempt was cut off
+            last = max((os.path.getmtime(os.path.join(work, x)) for x in os.listdir(work) if x != "attempts"),
+                       default=start)
+            spent += max(last - start, 0.0)
+            f.write(f"end {last:.3f}\n")
+        f.write(f"start {time.time():.3f}\n")
+    return spent
 
 
 def drop_pour_resume_files(work):
@@ -410,15 +440,18 @@ class Sweep:
                 resume = set_aside_cut_log(work)
                 if resume:
                     print(f"[{self.d['name']}] {run['id']}: resuming from {resume}", flush=True)
+                earlier = start_attempt(work)
                 proc = subprocess.Popen(["bash", "-c", self.script(run, work, pour_from)],
                                         cwd=os.path.join(ROOT, "inputs"),
                                         stdout=subprocess.DEVNULL, stderr=open(os.path.join(work, "stderr"), "w"))
-                running[proc] = (run, work, time.time())
+                running[proc] = (run, work, time.time() - earlier)
                 self.record(run, "running")
                 self.write_manifest()
             time.sleep(0.5)
             for proc in [p for p in running if p.poll() is not None]:
                 run, work, start = running.pop(proc)
+                with open(os.path.join(work, "attempts"), "a") as f:
+                    f.write(f"end {time.time():.3f}\n")
                 wall = time.time() - start
                 final = os.path.join(self.dir, run["id"])
                 if proc.returncode == 0 and run_valid(work):

@@ -188,8 +188,10 @@ def test_a_release_cut_off_resumes_from_its_restart_file(tmp_path):
     out = str(tmp_path / "out")
     work = os.path.join(out, "tiny", "mu0.5_seed1.partial")
     # 0.5 s on into the release past the file
+    t0 = time.time()
     assert kill_once_there(str(p), out, os.path.join(work, "release.restart.a.rigid"), after=0.5), \
         "no restart file before the deadline"
+    cut_wall = time.time() - t0
     assert not os.path.exists(os.path.join(out, "tiny", "mu0.5_seed1")), "the run ended before the kill"
     bed_stamp = os.path.getmtime(os.path.join(work, "bed.restart"))
 
@@ -209,7 +211,15 @@ def test_a_release_cut_off_resumes_from_its_restart_file(tmp_path):
     tr = readers.read_trajectory(os.path.join(final, "trajectory.dat"))
     # one row a ms, 0 to 0.03 s, time increasing (the rows written twice are read once)
     assert len(tr.data) == 30 and abs(tr["time"][-1] - 0.03) < 2e-3
-    assert manifest(out)["runs"][0]["status"] == "done"
+    rec = manifest(out)["runs"][0]
+    assert rec["status"] == "done"
+    # its wall time: both attempts. The cut one counted from its start to its
+    # files' last change (the kill, within a thermo row and the 0.5 s past the file)
+    lines = open(os.path.join(final, "attempts")).read().split()
+    starts, ends = [float(v) for v in lines[1::4]], [float(v) for v in lines[3::4]]
+    assert len(starts) == 2 and len(ends) == 2
+    assert 0 < ends[0] - starts[0] <= cut_wall
+    assert rec["wall_time_s"] == pytest.approx((ends[0] - starts[0]) + (ends[1] - starts[1]), abs=1.0)
     # done: the periodic restart files go, the last one stays
     assert not [f for f in os.listdir(final) if f.startswith(("release.restart.a", "release.restart.b"))]
     assert os.path.exists(os.path.join(final, "release.restart"))
