@@ -418,7 +418,9 @@ class Sweep:
               f"{len(todo)} to run, {self.parallel} at a time, {self.d['ranks']} rank(s) each")
         for run in todo:
             work = os.path.join(self.dir, run["id"]) + ".partial"
-            print(f"  {run['id']}: {self.script(run, work)}")
+            pour_from = pour_resume_point(work, self.lmp) \
+                if self.d["bed_policy"] == "per_run" and has_pour_restart(work) and not bed_valid(work) else None
+            print(f"  {run['id']}: {self.script(run, work, pour_from)}")
         return 0
 
     def execute(self, only=None):
