@@ -238,7 +238,7 @@ def test_a_pour_cut_off_goes_on_from_its_newest_readable_restart_file(tmp_path):
     assert not os.path.exists(os.path.join(work, "bed.restart")), "the pour ended before the kill"
     cut_log = open(os.path.join(work, "log.pour")).read()
     shown = sweep(str(p), out, "--dry-run")    # says it will go on, and changes nothing
-    assert f"-var resume {work}/pour.restart." in shown.stdout, shown.stdout
+    assert f"'-var' 'resume' '{work}/pour.restart." in shown.stdout, shown.stdout
     assert open(os.path.join(work, "log.pour")).read() == cut_log
 
     r = sweep(str(p), out)
