@@ -283,23 +283,31 @@ def ensemble_table(ens, done, cost, stopped=()):
         ts = np.array([passing_time(done[m][0], done[m][2], level) for m in ms]) * 1e3
         return ts.mean(), ts.std(ddof=1) / np.sqrt(len(ts))
     r0 = roll(have["reference"])
+    fits = []
     for n, ms in have.items():
         if len(ms) < 2:
             continue
         g, m, se = ensemble_means(ms, done)
         c = np.mean([sum(cost[x]) for x in ms])
-        cols = []
+        cols, errs = [], []
         for k in range(2):
             if n == "reference":    # its own mean's standard error
                 cols.append(f"- (+- {np.sqrt(np.mean(s0[k] ** 2)) / np.max(np.abs(m0[k])):.4f})")
                 continue
             e = nrmse(g, m[k], g0, m0[k])
+            errs.append(e)
             both = np.sqrt(np.interp(g0, g, se[k]) ** 2 + s0[k] ** 2)
             cols.append(f"{e:.4f} +- {np.sqrt(np.mean(both ** 2)) / np.max(np.abs(m0[k])):.4f}")
         r = roll(ms)
         later = "-" if n == "reference" else f"{r[0] - r0[0]:.1f} +- {np.hypot(r[1], r0[1]):.1f}"
         out.append(f"| {n} | {', '.join(ms)} | {c:.0f} | {c0 / c:.1f} | {cols[0]} | {cols[1]} | "
                    f"{r[0]:.1f} +- {r[1]:.1f} | {later} |\n")
+        if errs and max(errs) <= TARGET_NRMSE:
+            fits.append(f"`{n}` {c0 / c:.1f}x")
+    met = [f for f in fits if float(f.split()[-1][:-1]) >= TARGET_SPEEDUP]
+    out.append(f"\nTarget on the means (within {TARGET_NRMSE} of the reference's on both curves at "
+               f"{TARGET_SPEEDUP:g}x less CPU time per run): {'met' if met else 'not met'}; within {TARGET_NRMSE}: "
+               f"{', '.join(fits) or 'none'}.\n")
     return "".join(out)
 
 

@@ -295,7 +295,7 @@ def test_report_compares_the_means_of_ensembles(ladder, tmp_path):
     toml, out, t, zr, xr = ladder
     import tomllib
     d = tomllib.loads(toml.read_text() + '[ensembles]\nreference = ["reference", "preset"]\n'
-                      'pair = ["preset", "preset-seed2"]\n')
+                      'pair = ["preset", "preset-seed2"]\ntwin = ["preset", "reference"]\n')
     lines = open(fidelity_report.report(d, str(out), str(tmp_path / "rep"))[1]).read().splitlines()
     row = next(line for line in lines if line.startswith("| pair |")).split("|")
     # means: reference z + 0.5 mm, x; pair z + 2 mm, x + 1 mm. Standard errors of the
@@ -315,6 +315,10 @@ def test_report_compares_the_means_of_ensembles(ladder, tmp_path):
     assert ref[7].strip() == "70.0 +- 0.0" and ref[8].strip() == "-"
     assert row[7].strip() == "65.0 +- 5.0" and row[8].strip() == "-5.0 +- 5.0"
     assert fidelity_report.passing_time(t, xr, 1.0) != fidelity_report.passing_time(t, xr, 1.0)    # never: nan
+    # the pair's mean is 0.05 off in x (1 mm of 20); the twin (the reference's runs) is
+    # within, at the same cost: the target is not met
+    assert "Target on the means (within 0.03 of the reference's on both curves at 20x less CPU time " \
+        "per run): not met; within 0.03: `twin` 1.0x." in lines
     # and run by run, at the same 4 mm, with its plot; the 0.05 s run is too short to be timed
     each = next(line for line in lines if line.startswith("Roll-off time of each run (x passes 4.00 mm"))
     assert each.endswith("ms: preset-seed2 60.0, preset 70.0, reference 70.0.")
