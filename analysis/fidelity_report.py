@@ -303,11 +303,11 @@ def ensemble_table(ens, done, cost, stopped=()):
         out.append(f"| {n} | {', '.join(ms)} | {c:.0f} | {c0 / c:.1f} | {cols[0]} | {cols[1]} | "
                    f"{r[0]:.1f} +- {r[1]:.1f} | {later} |\n")
         if errs and max(errs) <= TARGET_NRMSE:
-            fits.append(f"`{n}` {c0 / c:.1f}x")
-    met = [f for f in fits if float(f.split()[-1][:-1]) >= TARGET_SPEEDUP]
+            fits.append((n, c0 / c))
+    met = any(r >= TARGET_SPEEDUP for _, r in fits)
     out.append(f"\nTarget on the means (within {TARGET_NRMSE} of the reference's on both curves at "
                f"{TARGET_SPEEDUP:g}x less CPU time per run): {'met' if met else 'not met'}; within {TARGET_NRMSE}: "
-               f"{', '.join(fits) or 'none'}.\n")
+               f"{', '.join(f'`{n}` {r:.1f}x' for n, r in fits) or 'none'}.\n")
     return "".join(out)
 
 
