@@ -434,6 +434,12 @@ def report(d, src, outdir):
         times = rolloff_plot(runs, done, stopped, level, os.path.join(outdir, "fidelity_rolloff.png"))
         f.write(f"\nRoll-off time of each run (x passes {level * 1e3:.2f} mm; `fidelity_rolloff.png`), ms: "
                 + ", ".join(f"{n} {v:.1f}" for n, v in sorted(times.items(), key=lambda kv: (kv[1], kv[0]))) + ".\n")
+        by_commit = {}
+        for n in done:
+            meta = done[n][3]
+            by_commit.setdefault((str(meta.get("commit", "?")), str(meta.get("lammps", "?"))), []).append(n)
+        f.write("\nWhere the runs come from (their trajectory headers): "
+                + "; ".join(f"commit {c} (lammps {v}): {', '.join(ns)}" for (c, v), ns in by_commit.items()) + ".\n")
         fit = rolloff_trend(runs, done, times)
         per_ms = {y: shift_cost(done[y][0], done[y][2]) for y in ["reference"] + [o for o in others if o in done]}
         f.write("\nWhat a late roll-off costs in x: NRMSE per ms of delay of the curve, "

@@ -109,6 +109,9 @@ def test_report_numbers(ladder, tmp_path):
     assert "preset-seed2" not in rows
     text = open(md).read()
     assert "| preset | preset | E | reference |" in text and "Seed-to-seed scatter" in text
+    # provenance: every run's commit and LAMMPS version, from its trajectory's header
+    assert "Where the runs come from (their trajectory headers): commit abc (lammps 20250204): " \
+        "reference, preset, preset-seed2, short.\n" in text
     assert os.path.getsize(png) > 0 and os.path.getsize(curves) > 0
 
 
