@@ -196,16 +196,20 @@ def roll_level(ens, done, stopped=()):
     return ROLL_LEVEL * float(np.max(done["reference"][2]))
 
 
+def bed_seed(meta):
+    """The bed seed of a trajectory's header, as written (1, not 1.0)."""
+    v = meta.get("seed", "?")
+    return f"{v:g}" if isinstance(v, float) else str(v)
+
+
 def rolloff_plot(runs, done, stopped, level, path):
-    """Roll-off time (x passes level) of every full-length run of the E, bed,
-    safety and check axes against its E, one colour per bed seed: the E trend
-    next to the bed-to-bed and round-off scatter. Returns {run: ms}."""
+    """Roll-off time (x passes level) of every full-length run that changes
+    only numerics (not the body, width or count axes) against its E, one
+    colour per bed seed, with its least-squares line: the E trend next to the
+    bed-to-bed and round-off scatter. Returns ({run: ms}, the line's fit)."""
     times = {}
     fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
-    def seed_of(meta):
-        v = meta.get("seed", "?")
-        return f"{v:g}" if isinstance(v, float) else str(v)
-    seeds, labelled = sorted({seed_of(done[n][3]) for n in done}), set()
+    seeds, labelled = sorted({bed_seed(done[n][3]) for n in done}), set()
     for n, (t, _, x, meta) in done.items():
         if n in stopped or t[-1] < done["reference"][0][-1] - 0.005 or \
                 runs[n]["axis"] not in ("reference", "E", "bed", "safety", "scatter", "check", "roundoff"):
@@ -214,12 +218,12 @@ def rolloff_plot(runs, done, stopped, level, path):
         if not np.isfinite(ms):
             continue
         times[n] = ms
-        seed = seed_of(meta)
+        seed = bed_seed(meta)
         ax.plot(float(meta.get("E", np.nan)), ms, "o", color=f"C{seeds.index(seed) % 10}",
                 ms=8 if n in ("reference", "paperbed") else 5,
                 label=None if seed in labelled else f"bed seed {seed}")
         labelled.add(seed)
-    fit = rolloff_trend(runs, done, times)
+    fit = rolloff_trend(done, times)
     if fit:
         e = np.array([float(done[n][3]["E"]) for n in times])
         g = np.geomspace(e.min(), e.max(), 20)
@@ -231,10 +235,10 @@ def rolloff_plot(runs, done, stopped, level, path):
     ax.legend(fontsize=8)
     fig.savefig(path, dpi=120)
     plt.close(fig)
-    return times
+    return times, fit
 
 
-def rolloff_trend(runs, done, times):
+def rolloff_trend(done, times):
     """Least-squares line of roll-off time (ms) against log10 E over the timed
     runs: (slope, its standard error, intercept), or None with fewer than three
     runs or stiffnesses."""
@@ -431,7 +435,7 @@ def report(d, src, outdir):
         f.write(target(runs, done, cost, stopped, ["reference"] + [o for o in others if o in done]))
         f.write(ensemble_table(ensembles(d), done, cost, stopped))
         level = roll_level(ensembles(d), done, stopped)
-        times = rolloff_plot(runs, done, stopped, level, os.path.join(outdir, "fidelity_rolloff.png"))
+        times, fit = rolloff_plot(runs, done, stopped, level, os.path.join(outdir, "fidelity_rolloff.png"))
         f.write(f"\nRoll-off time of each run (x passes {level * 1e3:.2f} mm; `fidelity_rolloff.png`), ms: "
                 + ", ".join(f"{n} {v:.1f}" for n, v in sorted(times.items(), key=lambda kv: (kv[1], kv[0]))) + ".\n")
         by_commit = {}
@@ -440,7 +444,6 @@ def report(d, src, outdir):
             by_commit.setdefault((str(meta.get("commit", "?")), str(meta.get("lammps", "?"))), []).append(n)
         f.write("\nWhere the runs come from (their trajectory headers): "
                 + "; ".join(f"commit {c} (lammps {v}): {', '.join(ns)}" for (c, v), ns in by_commit.items()) + ".\n")
-        fit = rolloff_trend(runs, done, times)
         per_ms = {y: shift_cost(done[y][0], done[y][2]) for y in ["reference"] + [o for o in others if o in done]}
         f.write("\nWhat a late roll-off costs in x: NRMSE per ms of delay of the curve, "
                 + ", ".join(f"{v:.4f} against `{y}` ({TARGET_NRMSE / v:.1f} ms for {TARGET_NRMSE})"

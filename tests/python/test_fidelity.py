@@ -390,7 +390,7 @@ def test_the_cost_of_a_late_roll_off_and_its_trend_in_E(ladder):
     assert fidelity_report.shift_cost(t, xr) == pytest.approx(rmse / 0.02 / 3.0, rel=1e-6)
     # roll-off 5 ms sooner per decade, exactly: slope -5, no error; one stiffness: no trend
     done = {n: (None, None, None, {"E": e}) for n, e in (("a", 1e7), ("b", 1e8), ("c", 1e9))}
-    slope, se, icpt = fidelity_report.rolloff_trend({}, done, {"a": 80.0, "b": 75.0, "c": 70.0})
+    slope, se, icpt = fidelity_report.rolloff_trend(done, {"a": 80.0, "b": 75.0, "c": 70.0})
     assert slope == pytest.approx(-5.0) and se == pytest.approx(0.0, abs=1e-9) and icpt == pytest.approx(115.0)
     same = {n: (None, None, None, {"E": 5e7}) for n in "abc"}
-    assert fidelity_report.rolloff_trend({}, same, {"a": 80.0, "b": 75.0, "c": 70.0}) is None
+    assert fidelity_report.rolloff_trend(same, {"a": 80.0, "b": 75.0, "c": 70.0}) is None
