@@ -41,8 +41,8 @@ import tomllib
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from sweep import (bed_valid, drop_resume_files, git_commit, last_error, lmp_vars,  # noqa: E402
-                   pour_resume_point, resume_point, run_valid, set_aside_cut_log)
+from sweep import (bed_valid, cut_pour_point, drop_resume_files, git_commit, last_error,  # noqa: E402
+                   lmp_vars, resume_point, run_valid, set_aside_cut_log)
 
 META = ("bed", "axis", "label", "against")
 # check: a run that repeats a rung on another bed (in the table, not in the
@@ -263,9 +263,7 @@ class Ladder:
                     resume = set_aside_cut_log(work)
                     command = cmd(name, work)
                 else:
-                    resume = os.path.isdir(work) and pour_resume_point(work, self.lmp)
-                    if resume:
-                        set_aside_cut_log(work, "log.pour", resume)
+                    resume = cut_pour_point(work, self.lmp)
                     command = cmd(name, work, resume)
                 if resume:
                     print(f"[fidelity] {kind} {name}: resuming from {resume}", flush=True)

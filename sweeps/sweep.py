@@ -240,6 +240,15 @@ def start_attempt(work):
     return spent
 
 
+def cut_pour_point(work, lmp):
+    """A pour cut off in work: the restart file it goes on from
+    (pour_resume_point), its cut log set aside as log.pour.cut-K; or None."""
+    pour_from = pour_resume_point(work, lmp) if os.path.isdir(work) else None
+    if pour_from:
+        set_aside_cut_log(work, "log.pour", pour_from)
+    return pour_from
+
+
 def drop_pour_resume_files(work):
     for s in ("a", "b"):
         try:
@@ -486,9 +495,8 @@ class Sweep:
         """A pour cut off in work: the restart file to go on from, its log set
         aside as log.pour.cut-K; or None, its unreadable restart files removed
         (the pour starts over)."""
-        pour_from = pour_resume_point(work, self.lmp)
+        pour_from = cut_pour_point(work, self.lmp)
         if pour_from:
-            set_aside_cut_log(work, "log.pour", pour_from)
             print(f"[{self.d['name']}] {what}: resuming the pour from {pour_from}", flush=True)
         else:
             drop_pour_resume_files(work)
