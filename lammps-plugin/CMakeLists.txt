@@ -6,6 +6,7 @@ add_library(heleshawplugin MODULE
   fix_dem_guard.cpp
   fix_wall_cell.cpp
   fix_rigid_single.cpp
+  fix_sleep.cpp
   compute_intruder_wall.cpp
   pair_granular_hertz_mindlin.cpp
   rigid_body_masses.cpp

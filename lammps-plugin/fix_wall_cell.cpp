@@ -242,6 +242,14 @@ void FixWallCell::init()
     next_index += model->sub_models[i]->size_history;
   }
 
+  // the sleeping group of fix sleep (0: none)
+  sleepbit = 0;
+  const auto sleepers = modify->get_fix_by_style("^sleep$");
+  if (!sleepers.empty()) {
+    int dim;
+    sleepbit = *static_cast<int *>(sleepers[0]->extract("sleepbit", dim));
+  }
+
   choose_path();
 }
 
@@ -375,6 +383,7 @@ void FixWallCell::post_force(int /*vflag*/)
 
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
+    if (mask[i] & sleepbit) continue;    // fix sleep: a sleeper's wall contacts wait, history kept
     const double r = radius[i];
     for (int p = 0; p < nplanes; p++) {
       const double d = x[i][pdim[p]] - ppos[p];
@@ -480,6 +489,9 @@ void FixWallCell::post_force_fast()
           near.push_back(i);
           break;
         }
+    // fix sleep: a sleeper stays listed (it may wake before the next
+    // build), but its wall contacts wait, history kept
+    if (mask[i] & sleepbit) continue;
     const int touched = touching[i];
     int now = touched;
     for (int p = 0; p < np; p++) {

@@ -11,6 +11,7 @@
 #include "fix_dem_guard.h"
 #include "fix_pour_uniform.h"
 #include "fix_rigid_single.h"
+#include "fix_sleep.h"
 #include "fix_wall_cell.h"
 #include "pair_granular_hertz_mindlin.h"
 
@@ -34,6 +35,11 @@ static Fix *wall_cell_creator(LAMMPS *lmp, int argc, char **argv)
 static Fix *rigid_single_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixRigidSingle(lmp, argc, argv);
+}
+
+static Fix *sleep_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixSleep(lmp, argc, argv);
 }
 
 static Pair *granular_hertz_mindlin_creator(LAMMPS *lmp)
@@ -74,6 +80,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "rigid/single";
   plugin.info = "fix rigid single (one body) with its per-atom loops specialised, bitwise equal, faster";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &rigid_single_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.name = "sleep";
+  plugin.info = "grains at rest are not integrated and their mutual contacts not computed until touched or loaded";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &sleep_creator;
   (*register_plugin)(&plugin, lmp);
 
   plugin.style = "compute";

@@ -51,6 +51,7 @@
 #include "gran_sub_mod_tangential.h"
 #include "granular_model.h"
 #include "memory.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "update.h"
@@ -75,7 +76,7 @@ static void kernel_sse2(int, PairGranularHertzMindlin::Lanes &, double, bool);
 /* ---------------------------------------------------------------------- */
 
 PairGranularHertzMindlin::PairGranularHertzMindlin(LAMMPS *lmp) :
-    PairGranular(lmp), contact(nullptr), ncontact(0), touched(nullptr), maxtouched(0), kernel(nullptr)
+    PairGranular(lmp), sleep_bit(0), contact(nullptr), ncontact(0), touched(nullptr), maxtouched(0), kernel(nullptr)
 {
 }
 
@@ -179,6 +180,14 @@ void PairGranularHertzMindlin::init_style()
   const bool sse2 = want && strcmp(want, "sse2") == 0;
   kernel = (!sse2 && __builtin_cpu_supports("avx2")) ? &kernel_avx2 : &kernel_sse2;
 
+  // the sleeping group of fix sleep (0: none)
+  sleep_bit = 0;
+  const auto sleepers = modify->get_fix_by_style("^sleep$");
+  if (!sleepers.empty()) {
+    int dim;
+    sleep_bit = *static_cast<int *>(sleepers[0]->extract("sleepbit", dim));
+  }
+
   const int n = atom->ntypes + 1;
   if (n != ncontact) {
     delete[] contact;
@@ -241,6 +250,7 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
   double *special_lj = force->special_lj;
   const double *rigid = fix_rigid ? mass_rigid : nullptr;
   const int freeze = freeze_group_bit;
+  const int sleepbit = sleep_bit;
   const int nc = ncontact;
 
   const int inum = list->inum;
@@ -281,6 +291,8 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
     const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
     const double radi = radius[i];
     const Contact *crow = contact + type[i] * nc;
+    // fix sleep: a pair of two sleepers is not computed, its history kept
+    const bool i_asleep = mask[i] & sleepbit;
     int *touch = firsttouch[i];
     double *allhistory = firsthistory[i];
     const int *jlist = firstneigh[i];
@@ -293,6 +305,7 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
       int j = jlist[jj];
       if (special_lj[sbmask(j)] == 0) continue;
       j &= NEIGHMASK;
+      if (i_asleep && (mask[j] & sleepbit)) continue;
 
       // check_contact(): dx = xi - xj, rsq, radsum; touch() is rsq < radsum^2
       const double dx0 = xi0 - x[j][0], dx1 = xi1 - x[j][1], dx2 = xi2 - x[j][2];

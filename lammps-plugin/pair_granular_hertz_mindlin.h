@@ -37,6 +37,7 @@ class PairGranularHertzMindlin : public PairGranular {
   };
 
  private:
+  int sleep_bit;    // atoms of fix sleep's sleeping group (0: no fix sleep)
   // per type pair constants, read from the stock model of that pair
   struct Contact {
     double kn;       // Hertz stiffness: Fn = kn a delta, a = sqrt(delta Reff)

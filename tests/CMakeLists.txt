@@ -26,6 +26,7 @@ heleshaw_gtest(test_impacts)
 heleshaw_gtest(test_wall_cell)
 heleshaw_gtest(test_pair_hertz_mindlin)
 heleshaw_gtest(test_rigid_single)
+heleshaw_gtest(test_sleep)
 
 # 2 ranks against 1: one executable under mpirun, a second LAMMPS on MPI_COMM_SELF
 add_executable(test_parallel test_parallel.cpp mpi_main.cpp)

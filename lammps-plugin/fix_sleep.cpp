@@ -1,0 +1,593 @@
+/* ----------------------------------------------------------------------
+   fix sleep
+
+   fix ID group sleep [speed v] [time t] [force f]
+
+   A grain of the group that has been slow (speed and the surface speed of
+   its spin, |omega| r, below v) and steady (net force below f of its
+   weight) for t falls asleep: it joins the group ID_asleep, its velocity,
+   angular velocity, force and torque are zeroed at every step's end, so
+   the integrator leaves it where it is (x + dt*0 is x), pair
+   granular/hertz/mindlin skips every pair of two sleepers (their history
+   stays as it was) and fix wall/cell skips its wall contacts. Nothing is
+   taken out of the neighbor lists, so they stay right whatever changes.
+
+   A sleeper wakes
+   - before any contact with it is computed in a step (pre_force), when an
+     awake grain faster than v, or any atom outside the group (a rigid
+     intruder), overlaps it: new grains of a pour, grains thrown by impacts
+     and the intruder wake what they hit;
+   - at a step's end, when the force its computed contacts (those with
+     awake atoms) and gravity put on it differs from the reference taken
+     when it fell asleep by more than f of its weight: load travels through
+     resting grains (a force chain under the intruder) without moving them.
+     The reference is taken anew whenever a touching neighbour changes
+     state, since a contact between two sleepers is no longer computed and
+     one with an awake atom is: without that, every state change would wake
+     the neighbours (deep in a bed a contact carries many weights).
+
+   Defaults, from the grains and gravity (|g| from every fix gravity, in
+   the unit style's acceleration), with r_min the smallest radius in the
+   group when it first holds atoms: v = 0.01 sqrt(|g| r_min), a hundredth
+   of the speed a grain gains falling half its radius (1 mm/s for 1 mm
+   grains in SI); t = sqrt(2 r_min / |g|), the time it takes to fall its
+   own radius from rest (14 ms); f = 0.1.
+
+   Output: scalar, sleepers in the group; vector [1] sleepers, [2] falls
+   asleep, [3] wakes by touch, [4] wakes by load, the last three since
+   the fix was defined. Per-atom vector: 1 asleep, 0 awake. Restart files keep every
+   atom's state (re-specify the fix with the same ID after read_restart).
+------------------------------------------------------------------------- */
+
+#include "fix_sleep.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "group.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+// per-atom values in exchange and restart buffers: asleep, slow, fref[3], changed
+static constexpr int NPERATOM = 6;
+static constexpr double BIG = 1.0e30;
+
+FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), speed(0.0), sleep_time(0.0), force_frac(0.1), speed_set(false),
+    time_set(false), gmag(0.0), nsleep(1), slow(nullptr), fref(nullptr), changed(nullptr),
+    request(nullptr), reref(nullptr), nmax_request(0), list(nullptr), nfell(0),
+    nwoke_touch(0), nwoke_force(0), derived(false)
+{
+  if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag || !atom->rmass_flag)
+    error->all(FLERR, "Fix sleep requires atom style sphere (radius, omega, torque, rmass)");
+
+  int iarg = 3;
+  while (iarg < narg) {
+    if (iarg + 2 > narg) error->all(FLERR, "Fix sleep: keyword {} needs a value", arg[iarg]);
+    const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (strcmp(arg[iarg], "speed") == 0) {
+      if (value <= 0.0) error->all(FLERR, "Fix sleep speed must be > 0 (velocity units), got {}", value);
+      speed = value;
+      speed_set = true;
+    } else if (strcmp(arg[iarg], "time") == 0) {
+      if (value <= 0.0) error->all(FLERR, "Fix sleep time must be > 0 (time units), got {}", value);
+      sleep_time = value;
+      time_set = true;
+    } else if (strcmp(arg[iarg], "force") == 0) {
+      if (value <= 0.0 || value > 10.0)
+        error->all(FLERR, "Fix sleep force must be in (0, 10] (fraction of a grain's weight), got {}", value);
+      force_frac = value;
+    } else
+      error->all(FLERR, "Fix sleep: unknown keyword {} (speed, time, force)", arg[iarg]);
+    iarg += 2;
+  }
+
+  sleepgroup = group->find_or_create((std::string(id) + "_asleep").c_str());
+  sleepbit = group->bitmask[sleepgroup];
+
+  scalar_flag = 1;
+  vector_flag = 1;
+  size_vector = 4;
+  global_freq = 1;
+  extscalar = 0;
+  extvector = 0;
+  peratom_flag = 1;
+  size_peratom_cols = 0;
+  peratom_freq = 1;
+  restart_peratom = 1;
+  create_attribute = 1;
+  comm_forward = 1;
+  comm_reverse = 1;
+
+  FixSleep::grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  // atoms already asleep in a group of this name (a data file or a
+  // restart file written without this fix's state) stay asleep
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
+  for (int i = 0; i < atom->nlocal; i++) vector_atom[i] = (mask[i] & sleepbit) ? 1.0 : 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixSleep::~FixSleep()
+{
+  if (copymode) return;
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(slow);
+  memory->destroy(fref);
+  memory->destroy(changed);
+  memory->destroy(vector_atom);
+  memory->destroy(request);
+  memory->destroy(reref);
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixSleep::setmask()
+{
+  return PRE_FORCE | END_OF_STEP;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSleep::init()
+{
+  if (modify->get_fix_by_style("^sleep$").size() > 1) error->all(FLERR, "Only one fix sleep may be defined");
+  // only this pair style skips pairs of sleepers: with another, sleeping
+  // saves nothing and its contacts would still be computed
+  if (!force->pair_match("granular/hertz/mindlin", 1))
+    error->all(FLERR, "Fix sleep needs pair_style granular/hertz/mindlin (it skips pairs of sleeping grains)");
+  if (!utils::strmatch(update->integrate_style, "^verlet"))
+    error->all(FLERR, "Fix sleep supports run_style verlet only");
+
+  // |g|: the sum of every fix gravity's acceleration
+  double g[3] = {0.0, 0.0, 0.0};
+  for (auto &fix : modify->get_fix_by_style("^gravity")) {
+    int dim;
+    auto gvec = (double *) fix->extract("gvec", dim);
+    if (gvec)
+      for (int k = 0; k < 3; k++) g[k] += gvec[k];
+  }
+  gmag = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  if (gmag == 0.0)
+    error->all(FLERR, "Fix sleep needs fix gravity: its force threshold is a fraction of a grain's weight");
+
+  // a rigid body's atoms move with their body, never on their own
+  const int *mask = atom->mask;
+  for (auto &fix : modify->get_fix_list()) {
+    if (!fix->rigid_flag) continue;
+    int bad = 0, anybad = 0;
+    for (int i = 0; i < atom->nlocal; i++)
+      if ((mask[i] & groupbit) && (mask[i] & fix->groupbit)) bad = 1;
+    MPI_Allreduce(&bad, &anybad, 1, MPI_INT, MPI_MAX, world);
+    if (anybad)
+      error->all(FLERR, "Fix sleep group {} shares atoms with rigid fix {}: give fix sleep the free grains only",
+                 group->names[igroup], fix->id);
+  }
+
+  // a force added after this fix's setup would move a sleeper at the next
+  // step (setup computes forces but runs no end_of_step): every fix adding
+  // forces to the group's atoms comes first
+  bool after = false;
+  for (auto &fix : modify->get_fix_list()) {
+    if (fix == this) {
+      after = true;
+      continue;
+    }
+    if (!after || !(fix->setmask() & POST_FORCE)) continue;
+    int shared = 0, anyshared = 0;
+    for (int i = 0; i < atom->nlocal; i++)
+      if ((mask[i] & groupbit) && (mask[i] & fix->groupbit)) shared = 1;
+    MPI_Allreduce(&shared, &anyshared, 1, MPI_INT, MPI_MAX, world);
+    if (anyshared)
+      error->all(FLERR, "Fix sleep {} must be defined after fix {} (style {}), which adds forces to its atoms",
+                 id, fix->id, fix->style);
+  }
+
+  neighbor->add_request(this, NeighConst::REQ_FULL);
+  derive_defaults();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSleep::init_list(int /*id*/, NeighList *ptr)
+{
+  list = ptr;
+}
+
+/* ----------------------------------------------------------------------
+   speed and time from the smallest grain of the group, once it has any
+   (a pour starts empty); nsleep from the timestep
+------------------------------------------------------------------------- */
+
+void FixSleep::derive_defaults()
+{
+  if (!derived) {
+    double rmin = BIG, rmin_all;
+    const int *mask = atom->mask;
+    for (int i = 0; i < atom->nlocal; i++)
+      if (mask[i] & groupbit) rmin = MIN(rmin, atom->radius[i]);
+    MPI_Allreduce(&rmin, &rmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
+    if (rmin_all < BIG || (speed_set && time_set)) {
+      const double gaccel = gmag * force->ftm2v;    // acceleration in distance/time^2
+      if (!speed_set) speed = 0.01 * sqrt(gaccel * rmin_all);
+      if (!time_set) sleep_time = sqrt(2.0 * rmin_all / gaccel);
+      derived = true;
+      if (comm->me == 0)
+        utils::logmesg(lmp, "fix sleep: speed {:.4g}, time {:.4g} ({} steps), force {} of a grain's weight\n",
+                       speed, sleep_time, static_cast<bigint>(ceil(sleep_time / update->dt)), force_frac);
+    }
+  }
+  if (derived) nsleep = MAX(1, static_cast<bigint>(ceil(sleep_time / update->dt)));
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSleep::reset_dt()
+{
+  derive_defaults();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSleep::setup(int /*vflag*/)
+{
+  // setup's forces on sleepers go, as at every step's end
+  const int *mask = atom->mask;
+  double **v = atom->v, **omega = atom->omega, **f = atom->f, **torque = atom->torque;
+  for (int i = 0; i < atom->nlocal; i++) {
+    vector_atom[i] = (mask[i] & sleepbit) ? 1.0 : 0.0;
+    if (!(mask[i] & sleepbit)) continue;
+    v[i][0] = v[i][1] = v[i][2] = 0.0;
+    omega[i][0] = omega[i][1] = omega[i][2] = 0.0;
+    f[i][0] = f[i][1] = f[i][2] = 0.0;
+    torque[i][0] = torque[i][1] = torque[i][2] = 0.0;
+  }
+  comm->forward_comm(this);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSleep::set_asleep(int i, bool asleep)
+{
+  if (asleep)
+    atom->mask[i] |= sleepbit;
+  else
+    atom->mask[i] &= ~sleepbit;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSleep::grow_request()
+{
+  if (atom->nmax > nmax_request) {
+    nmax_request = atom->nmax;
+    memory->destroy(request);
+    memory->destroy(reref);
+    memory->create(request, nmax_request, "sleep:request");
+    memory->create(reref, nmax_request, "sleep:reref");
+  }
+}
+
+/* ----------------------------------------------------------------------
+   after the neighbor lists are current, before any force: wake sleepers
+   that a waker overlaps, then mark the sleepers touching an atom whose
+   state changed for this step (they take a new reference at its end), and
+   send the states to the ghosts
+------------------------------------------------------------------------- */
+
+void FixSleep::pre_force(int /*vflag*/)
+{
+  grow_request();
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const bigint step = update->ntimestep;
+  double **x = atom->x, **v = atom->v;
+  double *radius = atom->radius;
+  int *mask = atom->mask;
+  const double speed2 = speed * speed;
+
+  const int inum = list->inum;
+  int *ilist = list->ilist, *numneigh = list->numneigh, **firstneigh = list->firstneigh;
+
+  // wakers: awake atoms faster than speed, and every atom outside the group
+  for (int i = 0; i < nall; i++) request[i] = 0.0;
+  if (derived)
+    for (int ii = 0; ii < inum; ii++) {
+      const int i = ilist[ii];
+      if (mask[i] & sleepbit) continue;
+      if ((mask[i] & groupbit) &&
+          v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2] <= speed2)
+        continue;
+      const int *jlist = firstneigh[i];
+      for (int jj = 0; jj < numneigh[i]; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        if (!(mask[j] & sleepbit)) continue;
+        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+        const double radsum = radius[i] + radius[j];
+        if (dx * dx + dy * dy + dz * dz < radsum * radsum) request[j] = 1.0;
+      }
+    }
+  comm->reverse_comm(this);
+  for (int i = 0; i < nlocal; i++)
+    if (request[i] > 0.0 && (mask[i] & sleepbit)) {
+      set_asleep(i, false);
+      slow[i] = 0.0;
+      changed[i] = step;
+      nwoke_touch++;
+    }
+
+  // sleepers touching an atom that changed state for this step
+  for (int i = 0; i < nall; i++) request[i] = 0.0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    if (changed[i] != step) continue;
+    const int *jlist = firstneigh[i];
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!(mask[j] & sleepbit)) continue;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double radsum = radius[i] + radius[j];
+      if (dx * dx + dy * dy + dz * dz < radsum * radsum) request[j] = 1.0;
+    }
+  }
+  comm->reverse_comm(this);
+  for (int i = 0; i < nlocal; i++) reref[i] = request[i] > 0.0 || changed[i] == step;
+
+  comm->forward_comm(this);
+}
+
+/* ----------------------------------------------------------------------
+   after the step's forces and integration: sleepers test their load (or
+   take a new reference), awake grains count their slow and steady steps
+   and fall asleep; sleepers are left with zero velocity, spin, force and
+   torque, so the next step's integration does not move them
+------------------------------------------------------------------------- */
+
+void FixSleep::end_of_step()
+{
+  if (!derived) {
+    derive_defaults();
+    if (!derived) return;
+  }
+  const int nlocal = atom->nlocal;
+  const bigint next = update->ntimestep + 1;
+  double **v = atom->v, **omega = atom->omega, **f = atom->f, **torque = atom->torque;
+  double *radius = atom->radius, *rmass = atom->rmass;
+  int *mask = atom->mask;
+  const double speed2 = speed * speed;
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double fmax = force_frac * rmass[i] * gmag;
+    const double fmax2 = fmax * fmax;
+    bool asleep = mask[i] & sleepbit;
+    if (asleep) {
+      if (reref[i]) {
+        fref[i][0] = f[i][0];
+        fref[i][1] = f[i][1];
+        fref[i][2] = f[i][2];
+      } else {
+        const double d0 = f[i][0] - fref[i][0], d1 = f[i][1] - fref[i][1], d2 = f[i][2] - fref[i][2];
+        if (d0 * d0 + d1 * d1 + d2 * d2 > fmax2) {
+          // awake: keeps the half kick of this step's force (velocity Verlet from rest)
+          set_asleep(i, false);
+          asleep = false;
+          slow[i] = 0.0;
+          changed[i] = next;
+          nwoke_force++;
+        }
+      }
+    } else {
+      const double v2 = v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2];
+      const double w2 = (omega[i][0] * omega[i][0] + omega[i][1] * omega[i][1] + omega[i][2] * omega[i][2]) *
+          radius[i] * radius[i];
+      const double f2 = f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2];
+      slow[i] = (v2 < speed2 && w2 < speed2 && f2 < fmax2) ? slow[i] + 1.0 : 0.0;
+      if (slow[i] >= nsleep) {
+        set_asleep(i, true);
+        asleep = true;
+        changed[i] = next;
+        nfell++;
+      }
+    }
+    if (asleep) {
+      v[i][0] = v[i][1] = v[i][2] = 0.0;
+      omega[i][0] = omega[i][1] = omega[i][2] = 0.0;
+      f[i][0] = f[i][1] = f[i][2] = 0.0;
+      torque[i][0] = torque[i][1] = torque[i][2] = 0.0;
+    }
+    vector_atom[i] = asleep ? 1.0 : 0.0;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void *FixSleep::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, "sleepbit") == 0) return (void *) &sleepbit;
+  return nullptr;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixSleep::compute_scalar()
+{
+  return compute_vector(0);
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixSleep::compute_vector(int n)
+{
+  double mine[4] = {0.0, static_cast<double>(nfell), static_cast<double>(nwoke_touch),
+                    static_cast<double>(nwoke_force)};
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((mask[i] & groupbit) && (mask[i] & sleepbit)) mine[0] += 1.0;
+  MPI_Allreduce(mine, counts, 4, MPI_DOUBLE, MPI_SUM, world);
+  return counts[n];
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixSleep::memory_usage()
+{
+  return (double) atom->nmax * NPERATOM * sizeof(double) +
+      (double) nmax_request * (sizeof(double) + sizeof(int));
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSleep::grow_arrays(int nmax)
+{
+  memory->grow(slow, nmax, "sleep:slow");
+  memory->grow(fref, nmax, 3, "sleep:fref");
+  memory->grow(changed, nmax, "sleep:changed");
+  memory->grow(vector_atom, nmax, "sleep:vector_atom");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSleep::copy_arrays(int i, int j, int /*delflag*/)
+{
+  slow[j] = slow[i];
+  fref[j][0] = fref[i][0];
+  fref[j][1] = fref[i][1];
+  fref[j][2] = fref[i][2];
+  changed[j] = changed[i];
+  vector_atom[j] = vector_atom[i];
+}
+
+/* ----------------------------------------------------------------------
+   a new atom (a pour's) is awake
+------------------------------------------------------------------------- */
+
+void FixSleep::set_arrays(int i)
+{
+  slow[i] = 0.0;
+  fref[i][0] = fref[i][1] = fref[i][2] = 0.0;
+  changed[i] = -1.0;
+  vector_atom[i] = (atom->mask[i] & sleepbit) ? 1.0 : 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixSleep::pack_exchange(int i, double *buf)
+{
+  buf[0] = slow[i];
+  buf[1] = fref[i][0];
+  buf[2] = fref[i][1];
+  buf[3] = fref[i][2];
+  buf[4] = changed[i];
+  return 5;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixSleep::unpack_exchange(int nlocal, double *buf)
+{
+  slow[nlocal] = buf[0];
+  fref[nlocal][0] = buf[1];
+  fref[nlocal][1] = buf[2];
+  fref[nlocal][2] = buf[3];
+  changed[nlocal] = buf[4];
+  vector_atom[nlocal] = (atom->mask[nlocal] & sleepbit) ? 1.0 : 0.0;
+  return 5;
+}
+
+/* ----------------------------------------------------------------------
+   restart: count, asleep, slow, fref, changed
+------------------------------------------------------------------------- */
+
+int FixSleep::pack_restart(int i, double *buf)
+{
+  buf[0] = NPERATOM + 1;
+  buf[1] = (atom->mask[i] & sleepbit) ? 1.0 : 0.0;
+  buf[2] = slow[i];
+  buf[3] = fref[i][0];
+  buf[4] = fref[i][1];
+  buf[5] = fref[i][2];
+  buf[6] = changed[i];
+  return NPERATOM + 1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSleep::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
+  m++;
+  set_asleep(nlocal, extra[nlocal][m++] > 0.0);
+  slow[nlocal] = extra[nlocal][m++];
+  fref[nlocal][0] = extra[nlocal][m++];
+  fref[nlocal][1] = extra[nlocal][m++];
+  fref[nlocal][2] = extra[nlocal][m++];
+  changed[nlocal] = extra[nlocal][m++];
+  vector_atom[nlocal] = (atom->mask[nlocal] & sleepbit) ? 1.0 : 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixSleep::maxsize_restart()
+{
+  return NPERATOM + 1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixSleep::size_restart(int /*nlocal*/)
+{
+  return NPERATOM + 1;
+}
+
+/* ----------------------------------------------------------------------
+   forward: an owned atom's state to its ghosts (the sleep bit of their mask)
+------------------------------------------------------------------------- */
+
+int FixSleep::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/, int * /*pbc*/)
+{
+  const int *mask = atom->mask;
+  for (int k = 0; k < n; k++) buf[k] = (mask[list_[k]] & sleepbit) ? 1.0 : 0.0;
+  return n;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSleep::unpack_forward_comm(int n, int first, double *buf)
+{
+  for (int k = 0; k < n; k++) set_asleep(first + k, buf[k] > 0.0);
+}
+
+/* ----------------------------------------------------------------------
+   reverse: requests on ghosts added into their owners
+------------------------------------------------------------------------- */
+
+int FixSleep::pack_reverse_comm(int n, int first, double *buf)
+{
+  for (int k = 0; k < n; k++) buf[k] = request[first + k];
+  return n;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSleep::unpack_reverse_comm(int n, int *list_, double *buf)
+{
+  for (int k = 0; k < n; k++) request[list_[k]] += buf[k];
+}

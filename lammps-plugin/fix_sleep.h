@@ -1,0 +1,78 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   fix sleep: grains at rest are not integrated, and contacts between two
+   of them are not computed (their history is kept), until something
+   touches or loads them.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_FIX_SLEEP_H
+#define LMP_FIX_SLEEP_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixSleep : public Fix {
+ public:
+  FixSleep(class LAMMPS *, int, char **);
+  ~FixSleep() override;
+  int setmask() override;
+  void init() override;
+  void init_list(int, class NeighList *) override;
+  void setup(int) override;
+  void pre_force(int) override;
+  void end_of_step() override;
+  void reset_dt() override;
+  void *extract(const char *, int &) override;
+  double compute_scalar() override;
+  double compute_vector(int) override;
+  double memory_usage() override;
+
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+
+  int sleepbit;    // bit of the group of sleeping atoms in atom->mask
+
+ private:
+  double speed;          // slow below this speed (and surface speed of spin); a faster grain wakes
+  double sleep_time;     // slow and steady this long: asleep
+  double force_frac;     // steady, and a sleeper's load unchanged, within this fraction of its weight
+  bool speed_set, time_set;
+  double gmag;           // |g| of the fix gravity (force per mass units)
+  bigint nsleep;         // sleep_time in steps
+
+  // per atom (owned; exchanged and in restart files)
+  double *slow;          // steps slow and steady so far (awake atoms)
+  double **fref;         // force from awake neighbours when the reference was taken (sleepers)
+  double *changed;       // step from which the atom's state differs (its contacts' computed status)
+  // per atom, owned and ghost, within one step
+  double *request;       // wake (pre_force) or re-reference (then) requested by a neighbour
+  int *reref;            // take a new reference at this step's end instead of testing
+  int nmax_request;
+
+  class NeighList *list;
+  int sleepgroup;
+
+  bigint nfell, nwoke_touch, nwoke_force;    // this rank, this run
+  double counts[4];
+
+  void set_asleep(int, bool);
+  void grow_request();
+  void derive_defaults();
+  bool derived;          // speed and time known (from the grains once the group holds any)
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,231 @@
+// fix sleep: sleepers do not move, keep their pair history, wake when
+// touched or loaded, survive restart files; with no sleeper the run is the
+// run without the fix, bit for bit; bad keywords are refused.
+
+#include "lammps_fixture.h"
+
+#include "fix.h"
+#include "fix_neigh_history.h"
+#include "force.h"
+#include "neigh_list.h"
+#include "pair.h"
+
+#include <map>
+#include <utility>
+
+namespace {
+
+class SleepTest : public LammpsTest {
+ protected:
+  // 40 grains (radius 1.5-2 mm, density 14) rained into a 2 cm square column
+  // with walls and a floor, settled for 0.35 s: a small pile with loaded
+  // contacts (tangential history non-zero)
+  void pile(const std::string &sleep_fix = "")
+  {
+    cmds({"units si", "atom_style sphere", "boundary f f f", "atom_modify map array",
+          "comm_modify vel yes", "newton off", "region box block 0 0.02 0 0.02 0 0.08 units box",
+          "create_box 1 box", "region fill block 0.002 0.018 0.002 0.018 0.002 0.078 units box",
+          "create_atoms 1 random 40 4711 fill overlap 0.004 units box",
+          "variable d atom 0.003+0.001*(id%5)/4", "set type 1 diameter v_d", "set type 1 density 14",
+          "neighbor 0.001 bin", "neigh_modify delay 0 every 1 check yes", "pair_style granular/hertz/mindlin",
+          "pair_coeff * * " + CONTACT,
+          "fix cell all wall/cell granular " + CONTACT + " xplane 0 0.02 yplane 0 0.02 zplane 0 NULL",
+          "fix integrate all nve/sphere", "fix gravity all gravity 9.81 vector 0 0 -1"});
+    if (!sleep_fix.empty()) lammps_commands_string(lmp, sleep_fix.c_str());
+    cmds({"timestep 2e-6", "run 175000"});
+  }
+  double sleeping() { return evaluate("f_sleep[1]"); }
+
+  // the history of every touching pair, by the pair's atom IDs (lower first)
+  std::map<std::pair<int, int>, std::vector<double>> pair_history()
+  {
+    auto fh = dynamic_cast<LAMMPS_NS::FixNeighHistory *>(lmp->modify->get_fix_by_id("NEIGH_HISTORY_GRANULAR"));
+    std::map<std::pair<int, int>, std::vector<double>> h;
+    auto list = lmp->force->pair->list;
+    auto tag = lmp->atom->tag;
+    for (int ii = 0; ii < list->inum; ii++) {
+      const int i = list->ilist[ii];
+      for (int jj = 0; jj < list->numneigh[i]; jj++) {
+        const int j = list->firstneigh[i][jj] & NEIGHMASK;
+        if (!fh->firstflag[i][jj]) continue;
+        const double *v = &fh->firstvalue[i][3 * jj];
+        h[{std::min(tag[i], tag[j]), std::max(tag[i], tag[j])}] = {v[0], v[1], v[2]};
+      }
+    }
+    return h;
+  }
+  // 1 asleep, 0 awake, by atom ID (fix sleep's per-atom vector)
+  std::vector<double> state()
+  {
+    std::vector<double> data(static_cast<size_t>(lammps_get_natoms(lmp)));
+    lammps_gather(lmp, "f_sleep", 1, 1, data.data());
+    return data;
+  }
+};
+
+// Without a sleeper (a sleep time longer than the run) the fix changes
+// nothing: positions, velocities and spins equal a run without it, bit for bit.
+TEST_F(SleepTest, NoSleeperLeavesTheRunAsItWas)
+{
+  pile();
+  auto x0 = gather("x", 3), v0 = gather("v", 3), w0 = gather("omega", 3);
+  delete lmp;
+  lmp = make(MPI_COMM_WORLD);
+  pile("fix sleep all sleep time 10");
+  EXPECT_EQ(sleeping(), 0.0);
+  expect_bitwise_equal({x0, v0, w0}, {gather("x", 3), gather("v", 3), gather("omega", 3)}, "after 0.35 s",
+                       {"x", "v", "omega"});
+}
+
+// The settled pile falls asleep; while nothing disturbs it its sleepers keep
+// their positions to the bit and have zero velocity and spin.
+TEST_F(SleepTest, ASleeperNeverMoves)
+{
+  pile("fix sleep all sleep");
+  cmd("run 25000");
+  const double n = sleeping();
+  EXPECT_GE(n, 20.0) << "most of a settled pile sleeps within 0.4 s";
+  auto s0 = state();
+  auto x0 = gather("x", 3);
+  const double woke0 = evaluate("f_sleep[3]+f_sleep[4]");
+  cmd("run 5000");
+  auto s1 = state();
+  auto x1 = gather("x", 3), v1 = gather("v", 3), w1 = gather("omega", 3);
+  int checked = 0;
+  for (size_t i = 0; i < s0.size(); i++) {
+    if (s0[i] != 1.0 || s1[i] != 1.0) continue;
+    checked++;
+    for (int c = 0; c < 3; c++) {
+      EXPECT_EQ(x0[3 * i + c], x1[3 * i + c]) << "atom " << i + 1;
+      EXPECT_EQ(v1[3 * i + c], 0.0) << "atom " << i + 1;
+      EXPECT_EQ(w1[3 * i + c], 0.0) << "atom " << i + 1;
+    }
+  }
+  EXPECT_GT(checked, 0);
+  // a sleeper that stayed asleep through both snapshots may still have woken
+  // and slept again in between; the count says whether any did
+  if (evaluate("f_sleep[3]+f_sleep[4]") == woke0) EXPECT_EQ(checked, static_cast<int>(n));
+}
+
+// A grain dropped onto the sleeping pile wakes what it hits before the
+// contact is computed, and a pair of sleepers keeps its history untouched,
+// step by step, until one of them wakes.
+TEST_F(SleepTest, PairHistoryIsKeptWhileAsleepAndTouchWakes)
+{
+  pile("fix sleep all sleep");
+  cmd("run 25000");
+  ASSERT_GE(sleeping(), 20.0);
+  // a 4 mm grain 2 mm above the pile's top (highest centre + 2 rmax), falling at 0.5 m/s
+  const double top = evaluate("bound(all,zmax)");
+  cmds({"create_atoms 1 single 0.01 0.01 " + num(top + 0.006) + " units box", "set atom 41 diameter 0.004",
+        "set atom 41 density 14", "group dropped id 41", "velocity dropped set 0 0 -0.5"});
+  cmd("run 0 post no");
+  auto prev_state = state();
+  auto prev_hist = pair_history();
+  int kept = 0;
+  for (int step = 0; step < 4000; step++) {
+    cmd("run 1 pre no post no");
+    auto s = state();
+    auto h = pair_history();
+    // both asleep before and after the step: not computed, history as it was
+    for (const auto &kv : h) {
+      const int a = kv.first.first - 1, b = kv.first.second - 1;
+      if (prev_state[a] == 1.0 && prev_state[b] == 1.0 && s[a] == 1.0 && s[b] == 1.0) {
+        auto old = prev_hist.find(kv.first);
+        ASSERT_NE(old, prev_hist.end());
+        for (int c = 0; c < 3; c++) EXPECT_EQ(kv.second[c], old->second[c]) << "pair " << a + 1 << " " << b + 1;
+        kept++;
+      }
+    }
+    prev_state = s;
+    prev_hist = h;
+  }
+  EXPECT_GT(kept, 1000);
+  EXPECT_GT(evaluate("f_sleep[3]"), 0.0) << "the dropped grain woke the grains it hit";
+  // no sleeper overlaps the dropped grain: it was woken before the contact
+  auto x = gather("x", 3), r = gather("radius", 1), s = state();
+  for (size_t i = 0; i + 1 < s.size(); i++) {
+    if (s[i] != 1.0) continue;
+    double d2 = 0.0;
+    for (int c = 0; c < 3; c++) d2 += (x[3 * i + c] - x[3 * 40 + c]) * (x[3 * i + c] - x[3 * 40 + c]);
+    const double rs = r[i] + r[40];
+    EXPECT_GE(d2, rs * rs * (1 - 1e-6)) << "sleeper " << i + 1 << " overlaps the dropped grain";
+  }
+}
+
+// A load on a sleeper wakes it once it departs from its reference by more
+// than the force fraction of its weight (here 0.1): 0.05 weights leave it
+// asleep, 0.5 weights wake it, without anything touching it.
+TEST_F(SleepTest, ALoadWakesASleeper)
+{
+  // the load (per-atom variable fz) added before fix sleep, as it requires
+  pile("variable fz atom 0*id\nfix load all addforce 0 0 v_fz\nfix sleep all sleep");
+  cmd("run 25000");
+  auto s = state();
+  int k = -1;
+  for (size_t i = 0; i < s.size() && k < 0; i++)
+    if (s[i] == 1.0) k = static_cast<int>(i);
+  ASSERT_GE(k, 0);
+  const std::string id = std::to_string(k + 1);
+  const double w = evaluate("mass[" + id + "]*9.81");
+  cmds({"variable fz atom -(id==" + id + ")*0.05*" + num(w), "run 10"});
+  EXPECT_EQ(state()[k], 1.0) << "0.05 of its weight";
+  cmds({"variable fz atom -(id==" + id + ")*0.5*" + num(w), "run 10"});
+  EXPECT_EQ(state()[k], 0.0) << "0.5 of its weight";
+  EXPECT_GE(evaluate("f_sleep[4]"), 1.0);
+}
+
+// A restart file keeps who sleeps: read back with the fix re-specified,
+// the same atoms sleep and the pile goes on as it would have, bit for bit.
+TEST_F(SleepTest, RestartKeepsTheSleepState)
+{
+  pile("fix sleep all sleep");
+  cmd("run 25000");
+  const std::string file = scratch() + "sleep.restart";
+  cmd("write_restart " + file);
+  cmd("run 2000");
+  auto s_run = state();
+  auto x_run = gather("x", 3), v_run = gather("v", 3);
+  delete lmp;
+  lmp = make(MPI_COMM_WORLD);
+  cmds({"read_restart " + file, "neighbor 0.001 bin", "neigh_modify delay 0 every 1 check yes",
+        "comm_modify vel yes", "pair_style granular/hertz/mindlin", "pair_coeff * * " + CONTACT,
+        "fix cell all wall/cell granular " + CONTACT + " xplane 0 0.02 yplane 0 0.02 zplane 0 NULL",
+        "fix integrate all nve/sphere", "fix gravity all gravity 9.81 vector 0 0 -1", "fix sleep all sleep",
+        "timestep 2e-6", "run 2000"});
+  expect_bitwise_equal({s_run, x_run, v_run}, {state(), gather("x", 3), gather("v", 3)}, "2000 steps on",
+                       {"state", "x", "v"});
+}
+
+class SleepErrorTest : public LammpsTest, public ::testing::WithParamInterface<BadInput> {};
+
+TEST_P(SleepErrorTest, BadInputIsRefusedNamingTheKeyword)
+{
+  cmds({"units si", "atom_style sphere", "region box block 0 0.01 0 0.01 0 0.01 units box", "create_box 1 box"});
+  auto msg = error_of(lmp, {std::string("fix sleep all sleep ") + GetParam().args});
+  EXPECT_NE(msg.find(GetParam().expect), std::string::npos) << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(Keywords, SleepErrorTest,
+                         ::testing::Values(BadInput{"speed 0", "speed must be > 0"},
+                                           BadInput{"speed -1", "speed must be > 0"},
+                                           BadInput{"time 0", "time must be > 0"},
+                                           BadInput{"force 0", "force must be in (0, 10]"},
+                                           BadInput{"force 11", "force must be in (0, 10]"},
+                                           BadInput{"speed", "keyword speed needs a value"},
+                                           BadInput{"sleepy 1", "unknown keyword sleepy"}));
+
+// The scene's requirements: the pair style that skips sleepers, gravity for the weight
+TEST_F(LammpsTest, SleepNeedsItsPairStyleAndGravity)
+{
+  cmds({"units si", "atom_style sphere", "comm_modify vel yes", "region box block 0 0.01 0 0.01 0 0.01 units box",
+        "create_box 1 box", "create_atoms 1 single 0.005 0.005 0.005 units box", "pair_style granular", "pair_coeff * * " + CONTACT,
+        "fix sleep all sleep"});
+  auto msg = error_of(lmp, {"run 0"});
+  EXPECT_NE(msg.find("needs pair_style granular/hertz/mindlin"), std::string::npos) << msg;
+  cmds({"pair_style granular/hertz/mindlin", "pair_coeff * * " + CONTACT});
+  msg = error_of(lmp, {"run 0"});
+  EXPECT_NE(msg.find("needs fix gravity"), std::string::npos) << msg;
+}
+
+}    // namespace
