@@ -10,6 +10,7 @@ add_library(heleshawplugin MODULE
   compute_intruder_wall.cpp
   pair_granular_hertz_mindlin.cpp
   rigid_body_masses.cpp
+  scale_history.cpp
   sphere_bins.cpp)
 # GRANULAR/: GranularModel (fix wall/cell shares fix wall/gran's contact model) and
 # PairGranular (pair granular/hertz/mindlin derives from it)

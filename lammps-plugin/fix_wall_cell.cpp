@@ -341,6 +341,25 @@ double FixWallCell::plane_position(int dim, int side) const
 }
 
 /* ----------------------------------------------------------------------
+   scale_history: the tangential history of every wall contact times s
+------------------------------------------------------------------------- */
+
+bigint FixWallCell::scale_tangential_history(double s)
+{
+  if (!use_history) return 0;
+  const int first = model->tangential_model->history_index;
+  const int nvalues = model->tangential_model->size_history;
+  bigint n = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int p = 0; p < nplanes; p++) {
+      if (!(touching[i] & (1 << p))) continue;
+      for (int k = 0; k < nvalues; k++) history[i][p * size_history + first + k] *= s;
+      n++;
+    }
+  return n;
+}
+
+/* ----------------------------------------------------------------------
    atom i no longer touches plane p: zero what fix wall/gran would have
 ------------------------------------------------------------------------- */
 

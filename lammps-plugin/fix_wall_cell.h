@@ -50,6 +50,8 @@ class FixWallCell : public Fix {
   // is plane (dim, side) defined, and where; for compute intruder/wall
   bool has_plane(int dim, int side) const { return slot_plane[2 * dim + side] >= 0; }
   double plane_position(int dim, int side) const;
+  // scale_history: multiply the tangential history of every wall contact by s; the contacts scaled
+  bigint scale_tangential_history(double s);
 
  private:
   Granular_NS::GranularModel *model;

@@ -14,6 +14,7 @@
 #include "fix_sleep.h"
 #include "fix_wall_cell.h"
 #include "pair_granular_hertz_mindlin.h"
+#include "scale_history.h"
 
 using namespace LAMMPS_NS;
 
@@ -50,6 +51,11 @@ static Pair *granular_hertz_mindlin_creator(LAMMPS *lmp)
 static Compute *intruder_wall_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new ComputeIntruderWall(lmp, argc, argv);
+}
+
+static Command *scale_history_creator(LAMMPS *lmp)
+{
+  return new ScaleHistory(lmp);
 }
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
@@ -91,6 +97,12 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "intruder/wall";
   plugin.info = "rigid intruder next to a wall: displacements, rotation, gap, forces";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &intruder_wall_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "command";
+  plugin.name = "scale_history";
+  plugin.info = "multiply the tangential history of every pair and wall contact (stiffening a bed)";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &scale_history_creator;
   (*register_plugin)(&plugin, lmp);
 
   plugin.style = "pair";

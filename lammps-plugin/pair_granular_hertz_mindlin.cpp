@@ -372,6 +372,25 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
   flush();
 }
 
+/* ---------------------------------------------------------------------- */
+
+bigint PairGranularHertzMindlin::scale_tangential_history(double s)
+{
+  if (!list || !fix_history || !fix_history->firstvalue || list->inum != atom->nlocal) return -1;
+  bigint n = 0;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    int *touch = fix_history->firstflag[i];
+    double *history = fix_history->firstvalue[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      if (!touch[jj]) continue;
+      for (int k = 0; k < 3; k++) history[3 * jj + k] *= s;
+      n++;
+    }
+  }
+  return n;
+}
+
 /* ----------------------------------------------------------------------
    Pass 4 for one atom of a block: its contacts' histories back, and the
    forces and torques added in neighbour order, as the stock loop adds them

@@ -23,6 +23,9 @@ class PairGranularHertzMindlin : public PairGranular {
   void coeff(int, char **) override;
   void init_style() override;
   double init_one(int, int) override;
+  // scale_history: multiply the Mindlin history of every touching pair by s;
+  // the pairs scaled, or -1 if the neighbor list is not set up
+  bigint scale_tangential_history(double s);
 
   // the touching contacts of a block of atoms, an array per quantity (vectorisable)
   struct Lanes {

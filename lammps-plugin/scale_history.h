@@ -1,0 +1,21 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   scale_history s: multiply the tangential (Mindlin) displacement of
+   every grain contact, pair and wall, by s.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_SCALE_HISTORY_H
+#define LMP_SCALE_HISTORY_H
+
+#include "command.h"
+
+namespace LAMMPS_NS {
+
+class ScaleHistory : public Command {
+ public:
+  ScaleHistory(class LAMMPS *lmp) : Command(lmp) {}
+  void command(int, char **) override;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
