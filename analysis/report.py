@@ -52,12 +52,7 @@ def load_sweep(sweep_dir):
 
 
 def per_seed_records(trajs):
-    out = []
-    for tr in trajs:
-        R, rhi = tr.meta.get("R", 0.0375), tr.meta.get("rhi", 3.25e-3)
-        out.append({"depth": tr["penetration"][-1], "xmax": np.max(tr["horizontal"]),
-                    "floor": bool(tr["zcm"][-1] - R < 2 * rhi)})
-    return out
+    return [claims.record_of(tr) for tr in trajs]
 
 
 def caption(manifest, key, by_value):

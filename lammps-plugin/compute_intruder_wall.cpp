@@ -22,6 +22,9 @@
      19    1 if the intruder is at rest (speed < vrest for a time trest), else 0
      20    wall-clock seconds spent in this compute so far, mean over the ranks
            (for the overhead benchmark: its share of the run's loop time)
+     21-23 force exerted by the floor on the intruder: the z lo planes of the
+           fix wall/cell in `walls` (0 with fix wall/gran walls); its z
+           component > 0 means the intruder lies on (or hits) the floor
 
    Keywords:
      wall xlo|xhi|ylo|yhi  a box face, or  wall x|y POS  a plane  (required)
@@ -77,7 +80,7 @@ using MathConst::MY_PI;
 
 enum {
   XCM = 0, HORIZ = 3, PENETRATION, VCM, ANGLE = 8, OMEGA, GAP, FWALL, FGRAIN = 14,
-  NTOUCH = 17, REST, SECONDS, NVALUES
+  NTOUCH = 17, REST, SECONDS, FFLOOR, NVALUES = FFLOOR + 3
 };
 
 // the release state in the internal fix STORE/GLOBAL: a format version, then
@@ -91,7 +94,7 @@ static constexpr double STATE_VERSION = 1.0;    // 0: no release state taken yet
 // the sums reduced every call
 enum {
   S_MASS = 0, S_MX = 1, S_MV = 4, S_L = 7, S_XX = 10, S_F = 16, S_FWALL = 19, S_FWALLS = 22,
-  S_FGRAV = 25, S_TRACER = 28, S_TRACER_N = 31, S_TOUCH, S_SECONDS, S_N
+  S_FGRAV = 25, S_TRACER = 28, S_TRACER_N = 31, S_TOUCH, S_SECONDS, S_FFLOOR, S_N = S_FFLOOR + 3
 };
 
 static const char *const KEYWORDS[] = {"wall", "axis", "radius", "walls", "rest", "release"};
@@ -293,7 +296,7 @@ void ComputeIntruderWall::init()
     if (!fix->peratom_flag || fix->size_peratom_cols < 4)
       error->all(FLERR, "Compute intruder/wall walls: fix {} needs the keyword contacts", wid);
     if (!cell) {
-      wall_cols.push_back({fix, 0, first_wall});
+      wall_cols.push_back({fix, 0, first_wall, false});
       continue;
     }
     // fix wall/cell: 4 columns per plane slot (xlo xhi ylo yhi zlo zhi)
@@ -319,7 +322,7 @@ void ComputeIntruderWall::init()
       for (int s = 0; s < 2; s++)
         if (wc->has_plane(d, s))
           wall_cols.push_back(
-              {fix, FixWallCell::NCOL * (2 * d + s), 2 * d + s == reported});
+              {fix, FixWallCell::NCOL * (2 * d + s), 2 * d + s == reported, d == 2 && s == 0});
   }
   gravity_fixes.clear();
   gravity_vecs.clear();
@@ -524,6 +527,7 @@ void ComputeIntruderWall::compute_vector()
       if (c[0] == 0.0) continue;
       for (int d = 0; d < 3; d++) {
         if (w.reported) s[S_FWALL + d] += c[1 + d];
+        if (w.floor) s[S_FFLOOR + d] += c[1 + d];
         s[S_FWALLS + d] += c[1 + d];
       }
     }
@@ -596,6 +600,7 @@ void ComputeIntruderWall::compute_vector()
     vector[VCM + k] = vcm[k];
     vector[FWALL + k] = all[S_FWALL + k];
     vector[FGRAIN + k] = all[S_F + k] - all[S_FWALLS + k] - all[S_FGRAV + k];
+    vector[FFLOOR + k] = all[S_FFLOOR + k];
   }
   vector[HORIZ] = side * (xcm[wdim] - xref[wdim]);
   vector[PENETRATION] = xref[2] - xcm[2];

@@ -36,7 +36,8 @@ class ComputeIntruderWall : public Compute {
   struct WallColumns {
     class Fix *fix;
     int col;
-    bool reported;
+    bool reported;    // the wall whose force is reported (12-14)
+    bool floor;       // a floor plane (z lo of a fix wall/cell; 21-23)
   };
   std::vector<WallColumns> wall_cols;
   std::vector<class Fix *> gravity_fixes;

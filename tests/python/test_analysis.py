@@ -117,7 +117,46 @@ PAPERLIKE = {
 
 def test_claims_hold_on_paperlike_results():
     rows = claims.check_all(PAPERLIKE)
-    assert [r[2] for r in rows] == ["holds"] * 6, claims.format_table(rows)
+    assert [r[2] for r in rows] == ["holds"] * 10, claims.format_table(rows)
+
+
+def cut_off(records, k):
+    """the first k records as runs cut mid-plunge: not at rest, off the floor,
+    and (as a plunge cut early is) shallower than the rest"""
+    return [dict(r, ended="cut", floor=False, depth=0.5 * r["depth"]) if i < k else r
+            for i, r in enumerate(records)]
+
+
+def test_a_cut_off_run_makes_its_claims_undecided_never_holds():
+    # one run of each value cut off: every claim that reads a final state is undecided and says why
+    results = {s: {v: cut_off(rs, 1) for v, rs in sweep.items()} for s, sweep in PAPERLIKE.items()}
+    rows = claims.check_all(results)
+    assert [r[2] for r in rows] == ["undecided"] * 10, claims.format_table(rows)
+    assert all("cut off" in r[1] for r in rows), claims.format_table(rows)
+    # all mu >= 0.25 cut mid-plunge (depth alone would say 'floor not reached, depth falling'): undecided
+    mu = dict(PAPERLIKE["mu"])
+    for v in (0.25, 0.5, 0.9):
+        mu[v] = cut_off(mu[v], len(mu[v]))
+    verdicts = {r[0]: r[2] for r in claims.check_all({"mu": mu})}
+    assert set(verdicts.values()) == {"undecided"}, verdicts
+
+
+def test_record_of_a_trajectory_reads_rest_and_the_floor_force(tmp_path):
+    head = ("# lammps 20250204 commit x scale tiny seed 1 mu 0.5\n"
+            "# time xcm ycm zcm horizontal penetration vx vy vz angle omega gap fwall_x fwall_y fwall_z "
+            "fgrain_x fgrain_y fgrain_z ntouch rest ffloor_z\n")
+    def traj(rows):
+        p = tmp_path / "t.dat"
+        p.write_text(head + "".join(" ".join(str(v) for v in r) + "\n" for r in rows))
+        return readers.read_trajectory(str(p))
+    row = lambda t, depth, rest, ff: [t, 0, 0, 0, 0.001 * t, depth, 0, 0, 0, 0.1, 0, 0, 0, 0, 0, 0, 0, 0, 5, rest, ff]
+    plunge = claims.record_of(traj([row(0.0, 0.0, 0, 0.0), row(0.1, 0.05, 0, 0.0)]))
+    assert plunge["ended"] == "cut" and plunge["floor"] is False
+    landed = claims.record_of(traj([row(0.0, 0.0, 0, 0.0), row(0.1, 0.05, 0, 0.3)]))
+    assert landed["ended"] == "floor" and landed["floor"] is True
+    stopped = claims.record_of(traj([row(0.0, 0.0, 0, 0.0), row(0.1, 0.04, 1, 0.0)]))
+    assert stopped["ended"] == "rest" and stopped["floor"] is False
+    assert stopped["depth"] == 0.04 and abs(stopped["xmax"] - 1e-4) < 1e-12 and stopped["angle"] == 0.1
 
 
 def test_claims_fail_when_violated():
