@@ -70,8 +70,14 @@ static constexpr double EPSILON = 1e-10;
 // lanes per block: a block's 33 arrays (25 kB) stay in the L1 and L2 caches; measured
 // on the 4000-grain bed (perf samples, busy machine): 96 lanes beat 32 and 256
 static constexpr int BLOCK = 96;
+// x86-64 builds add an AVX2 kernel, chosen at run time where the CPU has it;
+// elsewhere (aarch64, ...), or with HELESHAW_PORTABLE_ONLY (the test of the
+// portable build), only the plain kernel exists
+#if (defined(__x86_64__) || defined(__i386__)) && !defined(HELESHAW_PORTABLE_ONLY)
+#define HELESHAW_X86_KERNELS 1
 static void kernel_avx2(int, PairGranularHertzMindlin::Lanes &, double, bool);
-static void kernel_sse2(int, PairGranularHertzMindlin::Lanes &, double, bool);
+#endif
+static void kernel_plain(int, PairGranularHertzMindlin::Lanes &, double, bool);
 
 /* ---------------------------------------------------------------------- */
 
@@ -173,12 +179,16 @@ void PairGranularHertzMindlin::init_style()
 {
   PairGranular::init_style();
 
-  // AVX2 where the CPU has it; HELESHAW_PAIR_KERNEL=sse2 forces the plain
-  // kernel (the tests run both: they must agree with pair granular alike)
+  // AVX2 where the CPU has it; HELESHAW_PAIR_KERNEL=plain (or sse2) forces
+  // the plain kernel (the tests run both: they must agree with pair granular alike)
+#ifdef HELESHAW_X86_KERNELS
   __builtin_cpu_init();    // needed before __builtin_cpu_supports outside main()
   const char *want = getenv("HELESHAW_PAIR_KERNEL");
-  const bool sse2 = want && strcmp(want, "sse2") == 0;
-  kernel = (!sse2 && __builtin_cpu_supports("avx2")) ? &kernel_avx2 : &kernel_sse2;
+  const bool plain = want && (strcmp(want, "sse2") == 0 || strcmp(want, "plain") == 0);
+  kernel = (!plain && __builtin_cpu_supports("avx2")) ? &kernel_avx2 : &kernel_plain;
+#else
+  kernel = &kernel_plain;
+#endif
 
   // the sleeping group of fix sleep (0: none)
   sleep_bit = 0;
@@ -457,9 +467,9 @@ void PairGranularHertzMindlin::scatter(const Pending &p, int newton_pair, int nl
    (damping's guard, the frame update, the Coulomb cap) are selects here, so
    the loop vectorises: IEEE sqrt and divide are correctly rounded in vector
    registers as in scalar ones, so every lane is the scalar result to the
-   bit. Inlined into two kernels, plain x86-64 (SSE2, 2 lanes) and AVX2 (4
-   lanes; FMA is not part of it, and -ffp-contract=off), chosen in
-   init_style().
+   bit. Inlined into two kernels, plain (the build's target: SSE2, 2 lanes,
+   on x86-64; NEON on aarch64) and, on x86, AVX2 (4 lanes; FMA is not part
+   of it, and -ffp-contract=off), chosen in init_style().
 ------------------------------------------------------------------------- */
 
 static inline __attribute__((always_inline)) void contact_lanes(int n, PairGranularHertzMindlin::Lanes &L,
@@ -585,13 +595,16 @@ static inline __attribute__((always_inline)) void contact_lanes(int n, PairGranu
   }
 }
 
+#ifdef HELESHAW_X86_KERNELS
 __attribute__((target("avx2"))) static void kernel_avx2(int n, PairGranularHertzMindlin::Lanes &L, double dt,
                                                         bool history_update)
 {
   contact_lanes(n, L, dt, history_update);
 }
 
-static void kernel_sse2(int n, PairGranularHertzMindlin::Lanes &L, double dt, bool history_update)
+#endif
+
+static void kernel_plain(int n, PairGranularHertzMindlin::Lanes &L, double dt, bool history_update)
 {
   contact_lanes(n, L, dt, history_update);
 }

@@ -28,6 +28,14 @@ heleshaw_gtest(test_pair_hertz_mindlin)
 heleshaw_gtest(test_rigid_single)
 heleshaw_gtest(test_sleep)
 
+# the portable build (no x86 kernels, as on aarch64) against pair granular and
+# the stock walls: the same tests, its plugin loaded instead
+add_test(NAME portable.pair_hertz_mindlin COMMAND test_pair_hertz_mindlin)
+add_test(NAME portable.wall_cell COMMAND test_wall_cell)
+set_tests_properties(portable.pair_hertz_mindlin portable.wall_cell PROPERTIES
+  ENVIRONMENT "HELESHAW_PLUGIN_FILE=$<TARGET_FILE:heleshawplugin_portable>;${MPI_TEST_ENV}" LABELS fast)
+add_dependencies(test_pair_hertz_mindlin heleshawplugin_portable)
+
 # 2 ranks against 1: one executable under mpirun, a second LAMMPS on MPI_COMM_SELF
 add_executable(test_parallel test_parallel.cpp mpi_main.cpp)
 target_include_directories(test_parallel PRIVATE ${LAMMPS_HEADER_DIR} ${CMAKE_CURRENT_SOURCE_DIR})

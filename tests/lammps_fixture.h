@@ -22,6 +22,7 @@
 #include <mpi.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -57,6 +58,14 @@ inline std::string num(double v)
   return buf;
 }
 
+// the plugin to load: HELESHAW_PLUGIN_FILE if set (the portable build's
+// tests), else the one this test was built with
+inline const char *plugin_file()
+{
+  const char *env = getenv("HELESHAW_PLUGIN_FILE");
+  return (env && *env) ? env : HELESHAW_PLUGIN;
+}
+
 class LammpsTest : public ::testing::Test {
  public:
   // a LAMMPS instance on comm with the plugin loaded, output off
@@ -64,7 +73,7 @@ class LammpsTest : public ::testing::Test {
   {
     std::vector<const char *> args = {"tests", "-log", "none", "-screen", "none", "-nocite"};
     auto l = new LAMMPS_NS::LAMMPS(static_cast<int>(args.size()), const_cast<char **>(args.data()), comm);
-    l->input->one(std::string("plugin load ") + HELESHAW_PLUGIN);
+    l->input->one(std::string("plugin load ") + plugin_file());
     return l;
   }
 
@@ -75,7 +84,7 @@ class LammpsTest : public ::testing::Test {
   {
     std::vector<const char *> args = {"tests", "-log", "none", "-screen", "none", "-nocite"};
     auto l = new LAMMPS_NS::LAMMPS(static_cast<int>(args.size()), const_cast<char **>(args.data()), comm);
-    void *dso = dlopen(HELESHAW_PLUGIN, RTLD_NOW | RTLD_GLOBAL);
+    void *dso = dlopen(plugin_file(), RTLD_NOW | RTLD_GLOBAL);
     auto init = reinterpret_cast<void (*)(void *, void *, void *)>(dlsym(dso, "lammpsplugin_init"));
     init(l, dso, reinterpret_cast<void *>(&register_here));
     return l;

@@ -291,7 +291,7 @@ TEST_F(PairFastTest, RestartContinuesIdentically)
   for (int k = 0; k < 2; ++k) {
     if (k) restart_lmp();
     run_case(style[k], c, 1500);
-    cmds({"write_restart " + file[k], "clear", std::string("plugin load ") + HELESHAW_PLUGIN});
+    cmds({"write_restart " + file[k], "clear", std::string("plugin load ") + plugin_file()});
     continue_bed(style[k], c, file[k]);
     cmd("run 1500");
     end[k] = state();
