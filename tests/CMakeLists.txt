@@ -175,3 +175,37 @@ add_test(NAME deck.dt_user_negative_is_refused
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
 set_tests_properties(deck.dt_user_negative_is_refused PROPERTIES
   PASS_REGULAR_EXPRESSION "ERROR: dt_user = -1e-6: give a timestep > 0 s, or 0 for the rule")
+
+# The decks refuse bad parameters before anything runs, naming the variable,
+# its value and the allowed range
+set(BAD_DECK_VALUES
+  "mu|-1|ERROR: mu = -1: the friction coefficient must be >= 0"
+  "E|0|ERROR: E = 0: Young modulus must be > 0 Pa"
+  "e|1.5|ERROR: e = 1.5: the restitution coefficient must be in .0, 1."
+  "e|0|ERROR: e = 0: the restitution coefficient must be in"
+  "nu|0.5|ERROR: nu = 0.5: Poisson ratio must be in .-1, 0.5."
+  "rho|0|ERROR: rho = 0: the grain density must be > 0"
+  "rlo|0|ERROR: rlo = 0: the smallest grain radius must be > 0"
+  "rhi|0.0005|ERROR: rhi = 0.0005: the largest grain radius must be >= rlo"
+  "N|0|ERROR: N = 0: the number of grains must be >= 1"
+  "width|0.001|ERROR: width = 0.001: the cell width must be >= 4 rhi = 0.013 m"
+  "gap|0.001|ERROR: gap = 0.001: the cell gap must be >= 2 rhi = 0.0065 m"
+  "safety|2|ERROR: safety = 2: the stability fraction must be in"
+  "sleep|maybe|ERROR: sleep = maybe: give yes or no")
+foreach(bad ${BAD_DECK_VALUES})
+  string(REPLACE "|" ";" parts "${bad}")
+  list(GET parts 0 var)
+  list(GET parts 1 value)
+  list(GET parts 2 expect)
+  add_test(NAME deck.bad_${var}_${value}_is_refused
+    COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.pour -var scale tiny -var ${var} ${value}
+            -var out ${DECK_OUT}/bad -log none
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
+  set_tests_properties(deck.bad_${var}_${value}_is_refused PROPERTIES PASS_REGULAR_EXPRESSION "${expect}"
+    LABELS fast)
+endforeach()
+add_test(NAME deck.release_without_a_bed_says_to_pour_first
+  COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/no-such-bed -log none
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
+set_tests_properties(deck.release_without_a_bed_says_to_pour_first PROPERTIES LABELS fast
+  PASS_REGULAR_EXPRESSION "ERROR: bed = .*no-such-bed: no bed there .*: run in.pour first")
