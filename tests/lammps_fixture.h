@@ -6,6 +6,7 @@
 #include "atom.h"
 #include "domain.h"
 #include "exceptions.h"
+#include "force.h"
 #include "input.h"
 #include "lammps.h"
 #include "library.h"
@@ -100,6 +101,8 @@ class LammpsTest : public ::testing::Test {
       (*l->modify->fix_map)[p->name] = (LAMMPS_NS::Modify::FixCreator) p->creator.v2;
     else if (strcmp(p->style, "compute") == 0)
       (*l->modify->compute_map)[p->name] = (LAMMPS_NS::Modify::ComputeCreator) p->creator.v2;
+    else if (strcmp(p->style, "pair") == 0)
+      (*l->force->pair_map)[p->name] = (LAMMPS_NS::Force::PairCreator) p->creator.v1;
   }
 
   void SetUp() override { lmp = make(MPI_COMM_WORLD); }

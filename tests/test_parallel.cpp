@@ -123,4 +123,52 @@ TEST_F(Parallel, IntruderTrajectoryIsTheSameOnOneAndTwoRanks)
   }
 }
 
+// fix sleep on 1 and 2 ranks: a layer of grains on the floor falls asleep,
+// then a shell cylinder dropped onto it wakes what it hits (the layer
+// straddles the rank boundary, so sleepers and wakers are ghosts of each
+// other's ranks); the same sleepers, wakes and intruder trajectory.
+TEST_F(Parallel, SleepingGrainsAreTheSameOnOneAndTwoRanks)
+{
+  std::vector<std::string> deck = cell(0.04, 0.02, 0.06);
+  for (auto &l : deck)
+    if (l == "pair_style granular") l = "pair_style granular/hertz/mindlin";
+  deck.insert(deck.end(),
+              {"lattice sc 0.0025 origin 0.5 0.5 0.5",
+               "region layer block 0.0 0.04 0.0 0.02 0.0 0.0075 units box",
+               "create_atoms 1 region layer", "set type 1 diameter 0.0024",
+               "set type 1 density 14", "group grains type 1",
+               "fix integrate grains nve/sphere", "fix sleep grains sleep", "run 15000",
+               "lattice sc 0.001 origin 0.0 0.0 0.0",
+               "region outer cylinder y 0.0183 0.014 0.0050000001 0.007 0.013 units box",
+               "region inner cylinder y 0.0183 0.014 0.0040000001 0.007 0.013 units box side out",
+               "region shell intersect 2 outer inner", "create_atoms 2 region shell",
+               "group intruder type 2", "set group intruder diameter 0.001",
+               "set group intruder mass 2.0e-5", "fix body intruder rigid single",
+               "compute intr intruder intruder/wall wall xlo axis y radius 0.0055 walls wx",
+               "compute_modify thermo_temp extra/dof 0",
+               "thermo_style custom step c_intr[1] c_intr[5] f_sleep[1]", "thermo 500", "run 12000"});
+  run(all, deck);
+  run(one, deck);
+  auto get = [](LAMMPS_NS::LAMMPS *l, const std::string &v) {
+    return l->input->variable->compute_equal(v);
+  };
+  // the layer slept and the cylinder woke some of it by touch
+  EXPECT_GT(get(one, "f_sleep[2]"), 100.0);
+  EXPECT_GT(get(one, "f_sleep[3]"), 0.0);
+  EXPECT_GT(get(one, "c_intr[5]"), 0.001);
+  // sleep decisions are thresholds: one flipped by round-off would change
+  // the counts and move the trajectory far more than the round-off bounds
+  // of the test above, which therefore hold
+  for (int k = 1; k <= 4; k++) {
+    const std::string v = "f_sleep[" + std::to_string(k) + "]";
+    EXPECT_EQ(get(all, v), get(one, v)) << v;
+  }
+  for (int i = 1; i <= 19; i++) {
+    const std::string v = "c_intr[" + std::to_string(i) + "]";
+    const double a = get(all, v), b = get(one, v);
+    const double rel = (i >= 12 && i <= 17) ? 1e-6 : 1e-8;
+    EXPECT_NEAR(a, b, rel * std::max(1.0, std::fabs(b))) << v << ": " << a << " " << b;
+  }
+}
+
 }    // namespace
