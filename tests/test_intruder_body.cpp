@@ -38,7 +38,7 @@ TEST_F(BodyTest, ShellIsASmallFractionOfTheLattice)
   build();
   const double n = evaluate("count(intruder)");
   const double full = M_PI * (R - A / 2) * (R - A / 2) * H / (A * A * A);
-  EXPECT_GT(n, 11000);    // SPEC: about 12,000 for a one-site shell
+  EXPECT_GT(n, 11000);    // doc/scene.md: about 12,500 for a one-site shell
   EXPECT_LT(n, 13000);
   EXPECT_LT(n / full, 0.06);    // against ~230,000 for the full lattice
 }
@@ -94,7 +94,7 @@ TEST_F(BodyTest, SideTouchesTheWallAndEndsFitTheGap)
 }
 
 // Gravity acts on the atoms (their masses add up to M) and fix rigid divides
-// by its own M: a mismatch shows as a wrong acceleration (SPEC: 3e-4 g seen).
+// by its own M: a mismatch shows as a wrong acceleration (3e-4 g seen in a prototype).
 TEST_F(BodyTest, FallsWithGravity)
 {
   build();
