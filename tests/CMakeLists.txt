@@ -15,7 +15,7 @@ function(heleshaw_gtest name)
     HELESHAW_PLUGIN="$<TARGET_FILE:heleshawplugin>"
     HELESHAW_INPUTS="${PROJECT_SOURCE_DIR}/inputs")
   add_dependencies(${name} heleshawplugin)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${MPI_TEST_ENV}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${MPI_TEST_ENV}" LABELS fast)
 endfunction()
 
 heleshaw_gtest(test_pour_uniform)
