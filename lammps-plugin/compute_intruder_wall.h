@@ -1,3 +1,9 @@
+/* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
 /* -*- c++ -*- ----------------------------------------------------------
    compute intruder/wall: trajectory of a rigid intruder next to a plane
    wall (displacements, velocities, rotation, gap, wall and grain forces,

@@ -1,3 +1,9 @@
+/* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
 /* -*- c++ -*- ----------------------------------------------------------
    fix pour/uniform: batch pouring of polydisperse spheres into a zone that
    rides a constant gap above the bed's free surface, with a kinetic-energy

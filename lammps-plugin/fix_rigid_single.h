@@ -1,3 +1,9 @@
+/* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
 /* -*- c++ -*- ----------------------------------------------------------
    fix rigid/single: LAMMPS's fix rigid with bodystyle single (one body of
    all the group's atoms), its per-atom loops specialised for that one body.

@@ -1,4 +1,10 @@
 /* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    fix sleep
 
    fix ID group sleep [speed v] [time t] [force f]

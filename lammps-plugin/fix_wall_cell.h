@@ -1,3 +1,9 @@
+/* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
 /* -*- c++ -*- ----------------------------------------------------------
    fix wall/cell: the flat granular walls of a box-shaped cell (up to six
    planes normal to x, y, z) in one fix, with the contact forces of fix

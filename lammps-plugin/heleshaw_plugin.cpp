@@ -1,4 +1,10 @@
 /* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    Registration of the Hele-Shaw intruder plugin's styles with LAMMPS,
    after LAMMPS's examples/plugins. Loaded by `plugin load heleshawplugin.so`
    or automatically from a directory in LAMMPS_PLUGIN_PATH.

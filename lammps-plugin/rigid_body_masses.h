@@ -1,4 +1,10 @@
 /* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
    The mass of the rigid body each owned atom belongs to (0 for an atom of
    no body), read from a rigid fix as pair granular and fix wall/gran read
    it: the effective mass of a contact with a body atom is the body's.

@@ -1,3 +1,9 @@
+/* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
 /* -*- c++ -*- ----------------------------------------------------------
    scale_history s: multiply the tangential (Mindlin) displacement of
    every grain contact, pair and wall, by s.

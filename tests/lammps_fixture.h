@@ -1,3 +1,9 @@
+/* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
 // In-process LAMMPS for the tests: one instance per test, the project's
 // plugin loaded, commands run one by one, errors caught as exceptions.
 #ifndef HELESHAW_LAMMPS_FIXTURE_H

@@ -1,3 +1,9 @@
+/* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
 // GoogleTest main for tests that create LAMMPS in-process: MPI is set up
 // once for all tests; under mpirun only rank 0 prints results.
 #include <gtest/gtest.h>

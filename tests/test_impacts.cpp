@@ -1,3 +1,9 @@
+/* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
 // Verification of the contact model at the project's timestep rule
 // (inputs/material.in, included as the decks include it): single impacts of
 // the smallest grain (the shortest contact the rule is built on) against

@@ -1,3 +1,9 @@
+/* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
 // The intruder of inputs/intruder.in (the deck's own commands): a shell of
 // 1 mm spheres that is, for fix rigid, the paper's solid cylinder.
 

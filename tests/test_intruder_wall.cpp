@@ -1,3 +1,9 @@
+/* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
 // compute intruder/wall against LAMMPS's own group functions, on bodies moved
 // by known amounts, in free fall, and with bad input. LAMMPS runs in-process.
 

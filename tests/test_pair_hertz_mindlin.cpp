@@ -1,3 +1,9 @@
+/* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
 // pair granular/hertz/mindlin against pair granular: the same scene run with
 // each, compared per atom (positions, velocities, angular velocities, forces,
 // torques) after thousands of steps. The tolerance is zero: the style does

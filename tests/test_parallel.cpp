@@ -1,3 +1,9 @@
+/* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
 // Run under mpirun with 2 ranks: the same scene on all ranks (MPI_COMM_WORLD)
 // and on one rank (MPI_COMM_SELF, a second LAMMPS instance in each process)
 // must give the same grains and the same intruder trajectory.

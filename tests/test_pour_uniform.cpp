@@ -1,3 +1,9 @@
+/* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
 // fix pour/uniform: insertion without overlaps, radii, the rising zone, the
 // stop criterion, restarts and bad input. LAMMPS runs in-process.
 

@@ -1,3 +1,9 @@
+/* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
 // fix rigid/single against fix rigid single: the same scene run with each in
 // two LAMMPS instances, compared atom by atom (positions, velocities,
 // forces, torques, angular velocities) and body by body (fix rigid's global

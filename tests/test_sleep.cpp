@@ -1,3 +1,9 @@
+/* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
 // fix sleep: sleepers do not move, keep their pair history, wake when
 // touched or loaded, survive restart files; with no sleeper the run is the
 // run without the fix, bit for bit; bad keywords are refused.

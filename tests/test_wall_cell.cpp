@@ -1,3 +1,9 @@
+/* ----------------------------------------------------------------------
+   Hele-Shaw intruder plugin for LAMMPS, https://www.lammps.org/
+   This software is distributed under the GNU General Public License,
+   version 2 (LICENSE in the project's top folder).
+------------------------------------------------------------------------- */
+
 // fix wall/cell against the stock fix wall/gran walls it replaces: the same
 // scene run with each, compared atom by atom; restart; compute intruder/wall
 // reading it; bad input. LAMMPS runs in-process.
