@@ -18,7 +18,8 @@
      5     vertical penetration: release z minus current z (positive down)
      6-8   centre-of-mass velocity vx, vy, vz
      9     rotation angle about the axis since release, right-handed about
-           +axis, unwrapped (turns add up)
+           +axis, unwrapped (turns add up; the whole turns between two calls
+           come from the angular velocity, so any call interval will do)
      10    angular velocity about +axis
      11    gap between the intruder's surface and the wall: distance from the
            centre of mass to the wall plane minus the radius
@@ -93,9 +94,12 @@ enum {
 // what compute_vector carries from call to call (doubles; the tracer's tag too)
 enum {
   ST_VERSION = 0, ST_XREF = 1, ST_ORIGIN = 4, ST_TRACER = 7, ST_RADIUS, ST_SIDE, ST_ANGLE,
-  ST_ANGLE_PREV, ST_ANGLE_SEEN, ST_REST_SINCE, ST_WDIM, ST_ADIM, ST_N
+  ST_ANGLE_PREV, ST_ANGLE_SEEN, ST_REST_SINCE, ST_WDIM, ST_ADIM, ST_OMEGA_PREV, ST_TIME_PREV, ST_N
 };
-static constexpr double STATE_VERSION = 1.0;    // 0: no release state taken yet
+// 0: no release state taken yet; 1: without ST_OMEGA_PREV, ST_TIME_PREV (read, the
+// first call after it unwraps by the nearest turn alone)
+static constexpr double STATE_VERSION = 2.0;
+static constexpr int ST_N_V1 = ST_OMEGA_PREV;
 
 // the sums reduced every call
 enum {
@@ -211,6 +215,7 @@ ComputeIntruderWall::ComputeIntruderWall(LAMMPS *lmp, int narg, char **arg) :
   tracer = 0;
   angle = angle_prev_raw = 0.0;
   rest_since = -1.0;
+  omega_prev = time_prev = NAN;
   radius = 0.0;
   side = 1;
 
@@ -255,16 +260,19 @@ void ComputeIntruderWall::save_state()
   st[ST_REST_SINCE] = rest_since;
   st[ST_WDIM] = wdim;
   st[ST_ADIM] = adim;
+  st[ST_OMEGA_PREV] = omega_prev;
+  st[ST_TIME_PREV] = time_prev;
 }
 
 void ComputeIntruderWall::load_state()
 {
-  if (store->ncol != 1 || store->nrow != ST_N)
+  const bool v1 = store->ncol == 1 && store->nrow == ST_N_V1 && store->vstore[ST_VERSION] == 1.0;
+  if (store->ncol != 1 || (store->nrow != ST_N && !v1))
     error->all(FLERR, "Compute intruder/wall {}: the restart file's state has {} values, this "
                "version keeps {}: resume with the version that wrote it", id, store->nrow * store->ncol, static_cast<int>(ST_N));
   const double *st = store->vstore;
   if (st[ST_VERSION] == 0.0) return;    // written before the first call: take it now
-  if (st[ST_VERSION] != STATE_VERSION)
+  if (st[ST_VERSION] != STATE_VERSION && !v1)
     error->all(FLERR, "Compute intruder/wall {}: unknown state format {} in the restart file", id,
                st[ST_VERSION]);
   if (static_cast<int>(st[ST_WDIM]) != wdim || static_cast<int>(st[ST_ADIM]) != adim)
@@ -283,6 +291,9 @@ void ComputeIntruderWall::load_state()
   angle_prev_raw = st[ST_ANGLE_PREV];
   invoked_first_angle = st[ST_ANGLE_SEEN] != 0.0;
   rest_since = st[ST_REST_SINCE];
+  omega_prev = v1 ? NAN : st[ST_OMEGA_PREV];
+  time_prev = v1 ? NAN : st[ST_TIME_PREV];
+  if (v1) store->reset_global(ST_N, 1);    // saved in this version's layout from now on
   first = false;
 }
 
@@ -442,6 +453,7 @@ void ComputeIntruderWall::take_release_state()
   side = (xcm[wdim] > wpos) ? 1 : -1;
   angle = 0.0;
   rest_since = -1.0;
+  omega_prev = time_prev = NAN;
   first = false;
   save_state();
 }
@@ -584,14 +596,24 @@ void ComputeIntruderWall::compute_vector()
     }
   }
 
+  const double now = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+
   // rotation: direction of the tracer atom from the centre of mass, unwrapped
   if (all[S_TRACER_N] > 0.0) {
     double t[3];
     for (int k = 0; k < 3; k++) t[k] = all[S_TRACER + k] - d[k];
     const double raw = raw_angle(t);
     if (invoked_first_angle) {
+      // the change of direction in (-pi, pi], plus the whole turns that the
+      // angular velocity says passed since the last call (trapezoid rule):
+      // none when called at least every half turn, so then the nearest turn;
+      // right at any call interval while the spin changes smoothly
       double step = raw - angle_prev_raw;
       step -= MY_2PI * std::floor((step + MY_PI) / MY_2PI);
+      if (std::isfinite(omega_prev) && std::isfinite(time_prev)) {
+        const double expected = 0.5 * (omega_prev + omega[adim]) * (now - time_prev);
+        step += MY_2PI * std::round((expected - step) / MY_2PI);
+      }
       angle += step;
     }
     angle_prev_raw = raw;
@@ -615,8 +637,10 @@ void ComputeIntruderWall::compute_vector()
   vector[GAP] = side * (xcm[wdim] - wpos) - radius;
   vector[NTOUCH] = all[S_TOUCH];
 
+  omega_prev = omega[adim];
+  time_prev = now;
+
   // at rest: speed below vrest for trest without a break
-  const double now = update->atime + (update->ntimestep - update->atimestep) * update->dt;
   const double speed = sqrt(vcm[0] * vcm[0] + vcm[1] * vcm[1] + vcm[2] * vcm[2]);
   if (speed < vrest) {
     if (rest_since < 0.0) rest_since = now;

@@ -57,6 +57,7 @@ class ComputeIntruderWall : public Compute {
   double origin[3];        // reference point for the sums (limits cancellation)
   tagint tracer;           // atom whose direction from the axis gives the angle
   double angle_prev_raw, angle;
+  double omega_prev, time_prev;    // angular velocity about the axis and time at the last call
   double rest_since;       // time the speed first fell below vrest (-1: moving)
   double seconds = 0.0;    // wall-clock time spent in compute_vector on this rank
 

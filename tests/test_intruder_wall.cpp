@@ -137,6 +137,33 @@ TEST_F(IntruderTest, RestartKeepsTheReleaseState)
             std::string::npos) << msg;
 }
 
+// A free body spinning at about 40 rad/s about +y for 0.2 s turns by 8 rad: the
+// compute must say so whether it is invoked every step or only at the start
+// and the end (1.27 turns apart, far past the half turn that unwrapping by
+// the nearest turn needs).
+TEST_F(IntruderTest, AngleIsRightAtAnyCallInterval)
+{
+  for (int every : {1, 0}) {
+    SCOPED_TRACE(every ? "invoked every step" : "invoked at the start and the end only");
+    delete lmp;
+    lmp = make(MPI_COMM_WORLD);
+    scene();
+    cmds({"compute intr intruder intruder/wall wall xlo axis y radius " + num(R),
+          "variable px equal xcm(intruder,x)", "variable pz equal xcm(intruder,z)",
+          "variable wvx atom 40*(z-${pz})", "variable wvz atom -40*(x-${px})",
+          "velocity intruder set v_wvx 0 v_wvz", "thermo_style custom step c_intr[9]",
+          "thermo " + std::to_string(every), "run 200000"});
+    // a free body about a principal axis keeps its spin: slightly below 40,
+    // since fix rigid counts the spheres' own inertia (2/5 m r^2) besides
+    // their positions; the angle is that spin times 0.2 s. It comes from
+    // positions integrated over 2e5 steps: 1e-6 rad leaves room for the
+    // integrator's round-off and nothing for a lost turn (6.28 rad)
+    EXPECT_NEAR(c(10), 40.0, 0.5);
+    EXPECT_NEAR(c(9), 0.2 * c(10), 1e-6);
+    EXPECT_GT(c(9), 7.5);
+  }
+}
+
 TEST_F(IntruderTest, WallOnTheHighSideCountsAwayFromIt)
 {
   scene();
