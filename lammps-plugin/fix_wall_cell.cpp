@@ -46,6 +46,7 @@
 #include "rigid_body_masses.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "domain.h"
 #include "error.h"
 #include "granular_model.h"
@@ -274,7 +275,8 @@ void FixWallCell::init()
 void FixWallCell::choose_path()
 {
   fast = 0;
-  fast_refusal.clear();
+  // why the fast path is not taken ("" if it is): said in the log
+  std::string fast_refusal;
   const GranSubMod *rolling = model->sub_models[ROLLING], *twisting = model->sub_models[TWISTING];
   const GranSubMod *heat = model->sub_models[HEAT];
   if (force_generic)
@@ -297,7 +299,10 @@ void FixWallCell::choose_path()
     fast_refusal = "limit_damping";
   else if (model->beyond_contact || size_history != 3 || model->tangential_model->history_index != 0)
     fast_refusal = "unexpected history layout";
-  if (!fast_refusal.empty()) return;
+  if (!fast_refusal.empty()) {
+    if (comm->me == 0) utils::logmesg(lmp, "fix wall/cell {}: generic contact path ({})\n", id, fast_refusal);
+    return;
+  }
 
   model->contact_radius = 1.0;
   model->delta = 1.0;

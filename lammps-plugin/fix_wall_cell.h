@@ -87,7 +87,6 @@ class FixWallCell : public Fix {
   double fast_kt;            // mindlin wall stiffness
   double fast_mu;            // mindlin friction coefficient
   int sleepbit;    // atoms of fix sleep's sleeping group (0: no fix sleep)
-  std::string fast_refusal;  // why the fast path is not taken ("" if it is)
   void choose_path();
   void post_force_fast();
 

@@ -322,3 +322,34 @@ def test_error_vs_cost_plot(tmp_path):
     (tmp_path / "bad.csv").write_text("setting,wall\nx,1\n")
     with pytest.raises(ValueError, match="header must be"):
         error_vs_cost.read_table(str(tmp_path / "bad.csv"))
+
+
+# --- compare_runs ----------------------------------------------------------------
+
+def test_compare_runs_against_a_reference(tmp_path):
+    import compare_runs
+    head = ("# lammps 20250204 commit x scale tiny seed 1 mu 0.5\n"
+            "# time xcm ycm zcm horizontal penetration vx vy vz angle omega gap fwall_x fwall_y fwall_z "
+            "fgrain_x fgrain_y fgrain_z ntouch rest ffloor_z\n")
+
+    def traj(name, t, z, x):
+        p = tmp_path / name
+        p.write_text(head + "".join(" ".join(str(v) for v in [ti, 0, 0, 0, xi, zi] + [0] * 12 + [0, 0, 0]) + "\n"
+                                    for ti, zi, xi in zip(t, z, x)))
+        return readers.read_trajectory(str(p))
+    t = np.linspace(0, 0.1, 101)
+    ref = traj("ref.dat", t, 0.5 * t, 0.1 * t)
+    same = compare_runs.compare(traj("same.dat", t, 0.5 * t, 0.1 * t), ref)
+    assert same["nrmse_z"] == 0.0 and same["nrmse_x"] == 0.0 and same["d_depth"] == 0.0
+    # z off by 1 mm everywhere: RMSE 1 mm over the reference's largest depth, 50 mm; a run
+    # that stopped at 0.05 s is compared over 0 to 0.05 s only (largest depth there 25 mm)
+    off = compare_runs.compare(traj("off.dat", t[:51], 0.5 * t[:51] + 0.001, 0.1 * t[:51]), ref)
+    assert abs(off["t_end"] - 0.05) < 1e-12
+    assert abs(off["nrmse_z"] - 0.001 / 0.025) < 1e-9
+    assert abs(off["d_depth"] - 0.001) < 1e-12
+    samples = tmp_path / "samples.txt"
+    # run A costs 100 CPU s per simulated s, run B 300; B got further
+    samples.write_text("# unix_time name pid cpu_s sim_s\n" + "".join(
+        f"{k} a 1 {100 * s:.3f} {s}\n{k} b 2 {300 * s:.3f} {s * 1.5}\n" for k, s in enumerate([0.01, 0.02, 0.03])))
+    cps, hi = compare_runs.cpu_per_sim_second(str(samples), ["a", "b"])
+    assert abs(cps["a"] - 100) < 1e-6 and abs(cps["b"] - 200) < 1e-6 and abs(hi - 0.03) < 1e-12
