@@ -7,7 +7,7 @@ import numpy as np
 
 TRAJECTORY_COLUMNS = (
     "time xcm ycm zcm horizontal penetration vx vy vz angle omega gap "
-    "fwall_x fwall_y fwall_z fgrain_x fgrain_y fgrain_z ntouch rest").split()
+    "fwall_x fwall_y fwall_z fgrain_x fgrain_y fgrain_z ntouch rest ffloor_z").split()
 
 
 class Trajectory:

@@ -46,7 +46,8 @@
                            is the reported wall (wall xlo: its x lo plane;
                            wall x POS: its x plane at POS), and all its planes
                            count towards the walls' total
-     rest vrest trest      at-rest thresholds (default 1.0e-3 and 0.05, SI)
+     rest vrest trest      at-rest thresholds (default 1.0e-3 m/s and 0.05 s
+                           in units si; required in any other unit style)
      release X Y Z         release position (default: centre of mass at the
                            first invocation; the angle counts from there)
 
@@ -144,6 +145,7 @@ ComputeIntruderWall::ComputeIntruderWall(LAMMPS *lmp, int narg, char **arg) :
   first = true;
   invoked_first_angle = false;
   bool release_given = false;
+  bool rest_given = false;
 
   int iarg = 3;
   while (iarg < narg) {
@@ -188,6 +190,7 @@ ComputeIntruderWall::ComputeIntruderWall(LAMMPS *lmp, int narg, char **arg) :
       if (vrest <= 0.0 || trest < 0.0)
         error->all(FLERR, "Compute intruder/wall rest: need vrest > 0 and trest >= 0, got {} {}",
                    vrest, trest);
+      rest_given = true;
       iarg += 3;
     } else if (strcmp(kw, "release") == 0) {
       if (iarg + 3 >= narg) utils::missing_cmd_args(FLERR, "compute intruder/wall release", error);
@@ -197,6 +200,10 @@ ComputeIntruderWall::ComputeIntruderWall(LAMMPS *lmp, int narg, char **arg) :
     } else
       error->all(FLERR, "Unknown compute intruder/wall keyword: {}", kw);
   }
+  // the default thresholds are SI values (1 mm/s for 50 ms)
+  if (!rest_given && strcmp(update->unit_style, "si") != 0)
+    error->all(FLERR, "Compute intruder/wall: give rest vrest trest (speed and time units of units {}): "
+               "the defaults 1.0e-3 and 0.05 are m/s and s, for units si", update->unit_style);
 
   if (wdim < 0) error->all(FLERR, "Compute intruder/wall requires keyword wall (xlo|xhi|ylo|yhi|x POS|y POS)");
   if (adim < 0) error->all(FLERR, "Compute intruder/wall requires keyword axis (x|y|z)");

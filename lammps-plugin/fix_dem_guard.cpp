@@ -157,11 +157,15 @@ void FixDemGuard::check_energy()
   double *radius = atom->radius, *rmass = atom->rmass;
   int *mask = atom->mask;
   double local[3] = {0.0, 0.0, 0.0}, rmax = 0.0;    // energy, mass; largest radius
+  const double mvv2e = force->mvv2e;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
+    // kinetic energy through mvv2e (the unit style's mass velocity^2 to energy);
+    // fix gravity's force m g is in force units, so m g . x is an energy already
     const double m = rmass[i], inertia = 0.4 * m * radius[i] * radius[i];
-    local[0] += 0.5 * m * (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]) +
-        0.5 * inertia * (omega[i][0] * omega[i][0] + omega[i][1] * omega[i][1] + omega[i][2] * omega[i][2]) -
+    local[0] += mvv2e * (0.5 * m * (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]) +
+                         0.5 * inertia * (omega[i][0] * omega[i][0] + omega[i][1] * omega[i][1] +
+                                          omega[i][2] * omega[i][2])) -
         m * (gvec[0] * x[i][0] + gvec[1] * x[i][1] + gvec[2] * x[i][2]);
     local[1] += m;
     rmax = std::max(rmax, radius[i]);
@@ -181,10 +185,11 @@ void FixDemGuard::check_energy()
   if (erise > allowed)
     error->all(FLERR,
                "Fix dem/guard: the mechanical energy (kinetic + gravitational) of group {} rose by "
-               "{:.4g} J above its lowest value in this run ({:.6g} J) by step {}, past the bound "
-               "{:.4g} J (energy {}: lifting the group's {:.4g} kg by {} x {:.4g} m). Unless "
-               "something other than gravity drives the grains, the integration creates energy: "
-               "lower the timestep (material.in: safety, dt_user) or raise Young's modulus E",
+               "{:.4g} above its lowest value in this run ({:.6g}; energy units) by step {}, past "
+               "the bound {:.4g} (energy {}: lifting the group's mass {:.4g} by {} x its largest "
+               "radius {:.4g}). Unless something other than gravity drives the grains, the "
+               "integration creates energy: lower the timestep (timestep command) or stiffen the "
+               "contacts (Young's modulus of the pair style)",
                group->names[igroup], erise, emin, update->ntimestep, allowed, energy_bound, all[1],
                energy_bound, all[2]);
 }
@@ -211,8 +216,8 @@ void FixDemGuard::overlap_error(double mine, int wi, int wj)
   error->all(FLERR,
              "Fix dem/guard: a contact overlaps {:.3g} of the smaller radius on step {}, past "
              "the bound {}: the timestep is too large for the stiffness or the contacts too "
-             "soft for the load; lower the timestep (material.in: safety, dt_user) or raise "
-             "Young's modulus E. Contact between atoms {} (type {}) and {} (type {}) at "
+             "soft for the load; lower the timestep (timestep command) or stiffen the contacts "
+             "(Young's modulus of the pair style). Contact between atoms {} (type {}) and {} (type {}) at "
              "({:.6g}, {:.6g}, {:.6g})",
              worst, update->ntimestep, bound, (long) info[0], (int) info[2], (long) info[1],
              (int) info[3], info[4], info[5], info[6]);

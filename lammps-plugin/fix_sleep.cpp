@@ -289,6 +289,25 @@ void FixSleep::grow_request()
 }
 
 /* ----------------------------------------------------------------------
+   request[j] = 1 for every sleeper j (owned or ghost) that atom i overlaps
+------------------------------------------------------------------------- */
+
+void FixSleep::request_touching_sleepers(int i)
+{
+  double **x = atom->x;
+  double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const int *jlist = list->firstneigh[i];
+  for (int jj = 0; jj < list->numneigh[i]; jj++) {
+    const int j = jlist[jj] & NEIGHMASK;
+    if (!(mask[j] & sleepbit)) continue;
+    const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+    const double radsum = radius[i] + radius[j];
+    if (dx * dx + dy * dy + dz * dz < radsum * radsum) request[j] = 1.0;
+  }
+}
+
+/* ----------------------------------------------------------------------
    after the neighbor lists are current, before any force: wake sleepers
    that a waker overlaps, then mark the sleepers touching an atom whose
    state changed for this step (they take a new reference at its end), and
@@ -301,13 +320,12 @@ void FixSleep::pre_force(int /*vflag*/)
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const bigint step = update->ntimestep;
-  double **x = atom->x, **v = atom->v;
-  double *radius = atom->radius;
+  double **v = atom->v;
   int *mask = atom->mask;
   const double speed2 = speed * speed;
 
   const int inum = list->inum;
-  int *ilist = list->ilist, *numneigh = list->numneigh, **firstneigh = list->firstneigh;
+  int *ilist = list->ilist;
 
   // wakers: awake atoms faster than speed, and every atom outside the group
   for (int i = 0; i < nall; i++) request[i] = 0.0;
@@ -318,14 +336,7 @@ void FixSleep::pre_force(int /*vflag*/)
       if ((mask[i] & groupbit) &&
           v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2] <= speed2)
         continue;
-      const int *jlist = firstneigh[i];
-      for (int jj = 0; jj < numneigh[i]; jj++) {
-        const int j = jlist[jj] & NEIGHMASK;
-        if (!(mask[j] & sleepbit)) continue;
-        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-        const double radsum = radius[i] + radius[j];
-        if (dx * dx + dy * dy + dz * dz < radsum * radsum) request[j] = 1.0;
-      }
+      request_touching_sleepers(i);
     }
   comm->reverse_comm(this);
   for (int i = 0; i < nlocal; i++)
@@ -341,14 +352,7 @@ void FixSleep::pre_force(int /*vflag*/)
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     if (changed[i] != step) continue;
-    const int *jlist = firstneigh[i];
-    for (int jj = 0; jj < numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      if (!(mask[j] & sleepbit)) continue;
-      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-      const double radsum = radius[i] + radius[j];
-      if (dx * dx + dy * dy + dz * dz < radsum * radsum) request[j] = 1.0;
-    }
+    request_touching_sleepers(i);
   }
   comm->reverse_comm(this);
   for (int i = 0; i < nlocal; i++) reref[i] = request[i] > 0.0 || changed[i] == step;

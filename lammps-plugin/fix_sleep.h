@@ -75,6 +75,7 @@ class FixSleep : public Fix {
 
   void set_asleep(int, bool);
   void grow_request();
+  void request_touching_sleepers(int);
   void derive_defaults();
   bool derived;          // speed and time known (from the grains once the group holds any)
 };

@@ -25,8 +25,8 @@ case $what in
     grep -q "^# lammps 20250204 commit [0-9a-f]" "$out/trajectory.dat" || { echo "FAIL: no provenance header"; exit 1; }
     rows=$(grep -vc "^#" "$out/trajectory.dat")
     [ "$rows" -ge 5 ] || { echo "FAIL: only $rows trajectory rows"; exit 1; }
-    # 20 columns in every row
-    awk '!/^#/ && NF != 20 {bad=1} END {exit bad}' "$out/trajectory.dat" || { echo "FAIL: ragged rows"; exit 1; }
+    # 21 columns in every row
+    awk '!/^#/ && NF != 21 {bad=1} END {exit bad}' "$out/trajectory.dat" || { echo "FAIL: ragged rows"; exit 1; }
     cat "$out/release.summary"
     ;;
   *) echo "unknown deck $what"; exit 2 ;;

@@ -8,6 +8,8 @@
 
 #include "lammps_fixture.h"
 
+#include <cmath>
+
 namespace {
 
 class GuardTest : public LammpsTest {
@@ -85,7 +87,26 @@ TEST_F(EnergyGuardTest, StopsWhenEnergyIsCreated)
       << msg;
   EXPECT_NE(msg.find("lower the timestep"), std::string::npos) << msg;
   // m g r for the two grains: 2 x 5.86e-8 kg x 9.81 x 1e-3 m = 1.15e-9 J
-  EXPECT_NE(msg.find("past the bound 1.151e-09 J"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("past the bound 1.151e-09 (energy 1"), std::string::npos) << msg;
+}
+
+// The energy in a unit style whose kinetic energy needs its conversion factor
+// (metal: mvv2e = 1.04e-4 eV per amu (A/ps)^2): a free fall keeps the energy.
+// Without mvv2e the kinetic part would be 9649x too large and the fall would
+// look like a rise of that much past any bound.
+TEST_F(GuardTest, FreeFallKeepsTheEnergyInMetalUnits)
+{
+  cmds({"units metal", "atom_style sphere", "boundary f f f", "comm_modify vel yes",
+        "region box block 0 100 0 100 0 100 units box", "create_box 1 box",
+        "create_atoms 1 single 20 50 80 units box", "create_atoms 1 single 60 50 80 units box",
+        "set type 1 diameter 2.0", "set type 1 density 1.0", "pair_style granular",
+        "pair_coeff * * hertz/material 1e6 0.1 0.3 tangential mindlin NULL 1.0 0.5 damping coeff_restitution",
+        "fix integrate all nve/sphere", "fix gravity all gravity 0.01 vector 0 0 -1", "timestep 0.001",
+        "fix guard all dem/guard 100 overlap 0.9 energy 0.01", "run 1000"});
+  // 1 ps of fall at 0.01 eV/A/amu (96.5 A/ps^2): 48 A; velocity Verlet keeps
+  // the energy of a fall under a constant force to round-off
+  EXPECT_GT(evaluate("f_guard[4]"), -1e-12);
+  EXPECT_LT(evaluate("f_guard[4]"), 1e-6 * std::fabs(evaluate("f_guard[3]")) + 1e-12);
 }
 
 TEST_F(EnergyGuardTest, ATooLargeTimestepIsStopped)

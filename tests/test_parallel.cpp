@@ -43,6 +43,28 @@ std::vector<std::string> cell(double w, double g, double h)
           "fix gravity all gravity 9.81 vector 0 0 -1", "timestep 2e-6"};
 }
 
+// a layer of 2.4 mm grains on the floor, across the whole cell (x split: on both ranks)
+const std::vector<std::string> LAYER = {
+    "lattice sc 0.0025 origin 0.5 0.5 0.5", "region layer block 0.0 0.04 0.0 0.02 0.0 0.0075 units box",
+    "create_atoms 1 region layer", "set type 1 diameter 0.0024", "set type 1 density 14",
+    "group grains type 1", "fix integrate grains nve/sphere"};
+
+// a shell cylinder of 1 mm spheres above the layer, axis y, and its compute
+const std::vector<std::string> SHELL = {
+    "lattice sc 0.001 origin 0.0 0.0 0.0",
+    "region outer cylinder y 0.0183 0.014 0.0050000001 0.007 0.013 units box",
+    "region inner cylinder y 0.0183 0.014 0.0040000001 0.007 0.013 units box side out",
+    "region shell intersect 2 outer inner", "create_atoms 2 region shell", "group intruder type 2",
+    "set group intruder diameter 0.001", "set group intruder mass 2.0e-5", "fix body intruder rigid single",
+    "compute intr intruder intruder/wall wall xlo axis y radius 0.0055 walls wx",
+    "compute_modify thermo_temp extra/dof 0"};
+
+std::vector<std::string> operator+(std::vector<std::string> a, const std::vector<std::string> &b)
+{
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
 class Parallel : public ::testing::Test {
  protected:
   LAMMPS_NS::LAMMPS *all = nullptr, *one = nullptr;
@@ -92,23 +114,10 @@ TEST_F(Parallel, IntruderTrajectoryIsTheSameOnOneAndTwoRanks)
 {
   // a shell cylinder dropped onto a layer of grains that straddles the
   // rank boundary; the body itself spans both ranks
-  std::vector<std::string> deck = cell(0.04, 0.02, 0.06);
-  deck.insert(deck.end(),
-              {"lattice sc 0.0025 origin 0.5 0.5 0.5",
-               "region layer block 0.0 0.04 0.0 0.02 0.0 0.0075 units box",
-               "create_atoms 1 region layer", "set type 1 diameter 0.0024",
-               "set type 1 density 14", "group grains type 1",
-               "fix integrate grains nve/sphere",
-               "lattice sc 0.001 origin 0.0 0.0 0.0",
-               "region outer cylinder y 0.0183 0.014 0.0050000001 0.007 0.013 units box",
-               "region inner cylinder y 0.0183 0.014 0.0040000001 0.007 0.013 units box side out",
-               "region shell intersect 2 outer inner", "create_atoms 2 region shell",
-               "group intruder type 2", "set group intruder diameter 0.001",
-               "set group intruder mass 2.0e-5", "fix body intruder rigid single",
-               "compute intr intruder intruder/wall wall xlo axis y radius 0.0055 walls wx",
-               "compute_modify thermo_temp extra/dof 0",
-               "thermo_style custom step c_intr[1] c_intr[5] c_intr[9] c_intr[18]",
-               "thermo 500", "run 12000"});
+  const std::vector<std::string> deck =
+      cell(0.04, 0.02, 0.06) + LAYER + SHELL +
+      std::vector<std::string>{"thermo_style custom step c_intr[1] c_intr[5] c_intr[9] c_intr[18]",
+                               "thermo 500", "run 12000"};
   run(all, deck);
   run(one, deck);
   auto get = [](LAMMPS_NS::LAMMPS *l, int i) {
@@ -138,21 +147,9 @@ TEST_F(Parallel, SleepingGrainsAreTheSameOnOneAndTwoRanks)
   std::vector<std::string> deck = cell(0.04, 0.02, 0.06);
   for (auto &l : deck)
     if (l == "pair_style granular") l = "pair_style granular/hertz/mindlin";
-  deck.insert(deck.end(),
-              {"lattice sc 0.0025 origin 0.5 0.5 0.5",
-               "region layer block 0.0 0.04 0.0 0.02 0.0 0.0075 units box",
-               "create_atoms 1 region layer", "set type 1 diameter 0.0024",
-               "set type 1 density 14", "group grains type 1",
-               "fix integrate grains nve/sphere", "fix sleep grains sleep", "run 15000",
-               "lattice sc 0.001 origin 0.0 0.0 0.0",
-               "region outer cylinder y 0.0183 0.014 0.0050000001 0.007 0.013 units box",
-               "region inner cylinder y 0.0183 0.014 0.0040000001 0.007 0.013 units box side out",
-               "region shell intersect 2 outer inner", "create_atoms 2 region shell",
-               "group intruder type 2", "set group intruder diameter 0.001",
-               "set group intruder mass 2.0e-5", "fix body intruder rigid single",
-               "compute intr intruder intruder/wall wall xlo axis y radius 0.0055 walls wx",
-               "compute_modify thermo_temp extra/dof 0",
-               "thermo_style custom step c_intr[1] c_intr[5] f_sleep[1]", "thermo 500", "run 12000"});
+  deck = deck + LAYER + std::vector<std::string>{"fix sleep grains sleep", "run 15000"} + SHELL +
+         std::vector<std::string>{"thermo_style custom step c_intr[1] c_intr[5] f_sleep[1]", "thermo 500",
+                                  "run 12000"};
   run(all, deck);
   run(one, deck);
   auto get = [](LAMMPS_NS::LAMMPS *l, const std::string &v) {

@@ -175,7 +175,8 @@ def test_per_seed_bed_policy_shares_one_bed_and_relaxes_it(tmp_path):
     for mu in ("0.1", "0.5"):
         log = open(os.path.join(out, "tiny", f"mu{mu}_seed1", "log.release")).read()
         # the shared bed was poured with the default mu = 0.5: only mu = 0.1 relaxes it
-        assert ("relaxing the bed for 0.005 s with mu 0.1" in log) == (mu == "0.1"), mu
+        assert ("relaxing the bed with mu 0.1" in log) == (mu == "0.1"), mu
+        assert ("at most 0.005 s" in log) == (mu == "0.1"), mu
 
 
 @needs_lmp
