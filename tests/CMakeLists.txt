@@ -108,6 +108,11 @@ add_test(NAME python.analysis
 set_tests_properties(python.analysis PROPERTIES FIXTURES_REQUIRED quick_release
   ENVIRONMENT "HELESHAW_DECK_OUT=${DECK_OUT}/quick;MPLBACKEND=Agg")
 
+# reference text carries no record: no commit hash, date or clock time outside results/
+add_test(NAME python.no_history
+  COMMAND ${HELESHAW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_check_no_history.py)
+set_tests_properties(python.no_history PROPERTIES LABELS fast)
+
 # the pour benchmark's bed measures on beds with known answers (pytest)
 add_test(NAME python.bed_quality
   COMMAND ${HELESHAW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bed_quality.py)
@@ -141,7 +146,7 @@ add_test(NAME setup.wrong_checksum_is_refused
   COMMAND ${CMAKE_COMMAND} -DTARBALL=${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh
           -P ${PROJECT_SOURCE_DIR}/cmake/check-tarball.cmake)
 set_tests_properties(setup.wrong_checksum_is_refused PROPERTIES
-  PASS_REGULAR_EXPRESSION "LAMMPS tarball checksum mismatch.*expected sha256 3671165b")
+  PASS_REGULAR_EXPRESSION "LAMMPS tarball checksum mismatch.*expected sha256 [0-9a-f]+")
 
 # in.pour's resume: from a restart file's path (dotted, absolute) and with
 # resume yes, the schedule going on from the step it stopped at; a bad word refused

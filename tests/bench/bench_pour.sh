@@ -2,9 +2,8 @@
 # Benchmark: the same bed (N, cell, contact model, timestep, stop criterion)
 # prepared with fix pour/uniform (default: inputs/in.pour's defaults, volfrac
 # 0.06 at 4 m/s, the last batch at 2 m/s; nolast: the same with the last batch
-# at 4 m/s, the default of commits 1c6245d-9b465c2; f075: volfrac 0.075 at 2.5 m/s, the default of commits
-# 83e4219-a894a22; fast: 0.1 at 2.5 m/s, the default before; dense: 0.04 at
-# 4 m/s; thick, the first design: 0.2 at 1 m/s) and with stock fix pour from a
+# at 4 m/s; f075: volfrac 0.075 at 2.5 m/s; fast: 0.1 at 2.5 m/s; dense: 0.04
+# at 4 m/s; thick: 0.2 at 1 m/s) and with stock fix pour from a
 # region above the final bed (in.pour_stock), one after
 # the other in one invocation, for each seed; prints wall times, their ratios,
 # bulk packing fraction (bed_quality.py: scatters by ~0.001 from seed to seed at
