@@ -5,6 +5,7 @@ set(HELESHAW_PLUGIN_SOURCES
   fix_pour_uniform.cpp
   fix_dem_guard.cpp
   fix_wall_cell.cpp
+  hertz_mindlin_law.cpp
   fix_rigid_single.cpp
   fix_sleep.cpp
   compute_intruder_wall.cpp
@@ -29,7 +30,7 @@ set_target_properties(heleshawplugin PROPERTIES PREFIX "" SUFFIX ".so"
 # fix wall/cell's fast path likewise (bitwise equal to GranularModel): no
 # contraction; sqrt inline
 # fix rigid/single likewise (bitwise equal to fix rigid)
-set_source_files_properties(fix_wall_cell.cpp fix_rigid_single.cpp PROPERTIES
+set_source_files_properties(fix_wall_cell.cpp fix_rigid_single.cpp hertz_mindlin_law.cpp PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
 set_source_files_properties(pair_granular_hertz_mindlin.cpp PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")

@@ -43,6 +43,8 @@
 
 #include "fix_wall_cell.h"
 
+#include "hertz_mindlin_law.h"
+
 #include "rigid_body_masses.h"
 
 #include "atom.h"
@@ -261,15 +263,10 @@ void FixWallCell::init()
 }
 
 /* ----------------------------------------------------------------------
-   the fast path: the model pair granular/hertz/mindlin accepts (its
-   unsupported()), with mindlin's 3 history values at index 0. Its
-   constants, bitwise as the sub-models hold them for a WALL contact: the
-   normal stiffness and damping prefactor are protected, so they are read
-   through the sub-models' own force functions at unit arguments (k*1*1 and
-   -(damp*sqrt(1*1/1))*(-1), exact), as pair granular/hertz/mindlin does;
-   the Mindlin stiffness as coeffs_to_local() derives it for a wall.
-   HELESHAW_WALL_GENERIC=1 when the fix is defined forces the generic path
-   (tests compare the two).
+   the fast path: the decks' contact law (HertzMindlinLaw, shared with pair
+   granular/hertz/mindlin), with mindlin's 3 history values at index 0, and
+   its constants for a WALL contact. HELESHAW_WALL_GENERIC=1 when the fix
+   is defined forces the generic path (tests compare the two).
 ------------------------------------------------------------------------- */
 
 void FixWallCell::choose_path()
@@ -277,51 +274,23 @@ void FixWallCell::choose_path()
   fast = 0;
   // why the fast path is not taken ("" if it is): said in the log
   std::string fast_refusal;
-  const GranSubMod *rolling = model->sub_models[ROLLING], *twisting = model->sub_models[TWISTING];
-  const GranSubMod *heat = model->sub_models[HEAT];
   if (force_generic)
     fast_refusal = "HELESHAW_WALL_GENERIC was set when the fix was defined";
-  else if (model->normal_model->name != "hertz/material")
-    fast_refusal = "normal model " + model->normal_model->name;
-  else if (model->damping_model->name != "coeff_restitution")
-    fast_refusal = "damping model " + model->damping_model->name;
-  else if (model->tangential_model->name != "mindlin")
-    fast_refusal = "tangential model " + model->tangential_model->name;
-  else if (model->tangential_model->coeffs[1] != 1.0)
-    fast_refusal = "tangential mindlin xt != 1";
-  else if (rolling && rolling->name != "none")
-    fast_refusal = "rolling model " + rolling->name;
-  else if (twisting && twisting->name != "none")
-    fast_refusal = "twisting model " + twisting->name;
-  else if (heat && heat->name != "none")
-    fast_refusal = "heat model " + heat->name;
-  else if (model->limit_damping)
-    fast_refusal = "limit_damping";
-  else if (model->beyond_contact || size_history != 3 || model->tangential_model->history_index != 0)
+  else
+    fast_refusal = HertzMindlinLaw::unsupported(model);
+  if (fast_refusal.empty() &&
+      (model->beyond_contact || size_history != 3 || model->tangential_model->history_index != 0))
     fast_refusal = "unexpected history layout";
   if (!fast_refusal.empty()) {
     if (comm->me == 0) utils::logmesg(lmp, "fix wall/cell {}: generic contact path ({})\n", id, fast_refusal);
     return;
   }
 
-  model->contact_radius = 1.0;
-  model->delta = 1.0;
-  fast_kn = model->normal_model->calculate_forces();
-  model->meff = 1.0;
-  model->Fnormal = 1.0;
-  model->vnnr = -1.0;
-  fast_damp = model->damping_model->calculate_forces();
-  if (fast_damp != model->damping_model->get_damp_prefactor())
-    error->all(FLERR, "Fix wall/cell: damping prefactor probe disagrees");
-  // GranSubModTangentialMindlin::coeffs_to_local() with mix_stiffnessG_wall()
-  fast_kt = model->tangential_model->coeffs[0];
-  if (fast_kt == -1) {
-    const double Emod = model->normal_model->get_emod();
-    const double poiss = model->normal_model->get_poiss();
-    const double factor = 4.0 * (2 - poiss) * (1 + poiss);
-    fast_kt = 8.0 * (Emod / factor);
-  }
-  fast_mu = model->tangential_model->coeffs[2];
+  const HertzMindlinLaw::Constants c = HertzMindlinLaw::constants(model, HertzMindlinLaw::WALL, error);
+  fast_kn = c.kn;
+  fast_damp = c.damp;
+  fast_kt = c.kt;
+  fast_mu = c.mu;
   fast = 1;
 }
 
@@ -460,21 +429,16 @@ void FixWallCell::post_force(int /*vflag*/)
 
 /* ----------------------------------------------------------------------
    post_force() for the fast path's model: GranularModel::check_contact()
-   and calculate_forces() for a WALL contact (dx along the plane normal,
-   radj 0 so Reff = radi, wall velocity and spin 0) with hertz/material,
-   coeff_restitution (Tsuji form) and mindlin (xt = 1) inlined, statement
-   by statement in the stock order (comments name the stock code), so
-   forces, torques and history are bitwise those of the generic path
-   (tests/test_wall_cell.cpp, FastPath*). Scalar; the saving is the
-   virtual sub-model calls and the model object's loads and stores.
+   for a WALL contact (dx along the plane normal, radj 0 so Reff = radi,
+   wall velocity and spin 0), then the law (HertzMindlinLaw::contact_force),
+   so forces, torques and history are bitwise those of the generic path
+   (tests/test_wall_cell.cpp, FastPath*). The saving is the virtual
+   sub-model calls and the model object's loads and stores.
 ------------------------------------------------------------------------- */
-
-// the frame-update threshold of gran_sub_mod_tangential.cpp
-static constexpr double MINDLIN_EPSILON = 1e-10;
 
 void FixWallCell::post_force_fast()
 {
-  const bool history_update = update->setupflag == 0;
+  const double history_update = (update->setupflag == 0) ? 1.0 : 0.0;    // not in setup
   const double dt = model->dt;
   const double kn = fast_kn, dampc = fast_damp, kt = fast_kt, mu = fast_mu;
 
@@ -553,89 +517,16 @@ void FixWallCell::post_force_fast()
       double *h = &history[i][3 * p];
       const double *vi = v[i], *wi = omega[i];
 
-      // calculate_forces(): geometry
-      const double r = sqrt(rsq);
-      const double rinv = 1.0 / r;
-      const double delta = radsum - r;
-      const double dR = delta * radi;
-      const double nx0 = rinv * dx[0], nx1 = rinv * dx[1], nx2 = rinv * dx[2];
-
-      // vr = vi - vj, vj = 0: vi exactly
-      const double vr0 = vi[0], vr1 = vi[1], vr2 = vi[2];
-      const double vnnr = vr0 * nx0 + vr1 * nx1 + vr2 * nx2;
-      const double vt0 = vr0 - vnnr * nx0, vt1 = vr1 - vnnr * nx1, vt2 = vr2 - vnnr * nx2;
-
-      // wr = radi omegai + radj omegaj, radj omegaj = 0.0*0.0 = +0.0 (kept:
-      // it turns a -0.0 product into +0.0, as the stock sum does)
+      // WALL: radsum = Reff = radi; vr = vi - 0 is vi exactly; wr = radi
+      // omegai + radj omegaj with radj omegaj = 0.0*0.0 = +0.0 (kept: it
+      // turns a -0.0 product into +0.0, as the stock sum does)
       const double wr0 = radi * wi[0] + 0.0, wr1 = radi * wi[1] + 0.0, wr2 = radi * wi[2] + 0.0;
-      const double vtr0 = vt0 - (wr1 * nx2 - wr2 * nx1);
-      const double vtr1 = vt1 - (wr2 * nx0 - wr0 * nx2);
-      const double vtr2 = vt2 - (wr0 * nx1 - wr1 * nx0);
-
-      // hertz/material: contact_radius = sqrt(dR), Fnormal = k a delta
-      const double a = sqrt(dR);
-      const double Fnormal = kn * a * delta;
-
-      // coeff_restitution (GranSubModDampingTsuji::calculate_forces)
-      double sqrt1;
-      if (delta > 0.0) {
-        const double s = meff * Fnormal / delta;
-        sqrt1 = (0.0 > s) ? 0.0 : s;    // MAX(0.0, s)
-      } else
-        sqrt1 = 0.0;
-      const double damp = dampc * sqrt(sqrt1);    // damp_prefactor; mindlin's damp: xt = 1
-      const double Fdamp = -damp * vnnr;
-      const double Fntot = Fnormal + Fdamp;
-
-      // mindlin: Fscrit = Fncrit mu, Fncrit = |Fntot| (set_fncrit)
-      const double Fscrit = std::fabs(Fntot) * mu;
-      const double k_scaled = kt * a;
-      if (history_update) {
-        const double rsht = h[0] * nx0 + h[1] * nx1 + h[2] * nx2;
-        if ((std::fabs(rsht) * k_scaled) > (MINDLIN_EPSILON * Fscrit)) {
-          const double shrmag = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
-          h[0] = h[0] - rsht * nx0;
-          h[1] = h[1] - rsht * nx1;
-          h[2] = h[2] - rsht * nx2;
-          const double prjmag = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
-          const double scale = (prjmag > 0) ? shrmag / prjmag : 0;
-          h[0] *= scale;
-          h[1] *= scale;
-          h[2] *= scale;
-        }
-        h[0] = h[0] + dt * vtr0;
-        h[1] = h[1] + dt * vtr1;
-        h[2] = h[2] + dt * vtr2;
-      }
-
-      // fs = -damp vtr - k_scaled history
-      double fs0 = -damp * vtr0 - k_scaled * h[0];
-      double fs1 = -damp * vtr1 - k_scaled * h[1];
-      double fs2 = -damp * vtr2 - k_scaled * h[2];
-
-      const double magfs = sqrt(fs0 * fs0 + fs1 * fs1 + fs2 * fs2);
-      if (magfs > Fscrit) {
-        const double shrmag = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
-        if (shrmag != 0.0) {
-          const double magfs_inv = 1.0 / magfs;
-          const double ratio = Fscrit * magfs_inv;
-          const double kinv = -1.0 / k_scaled;
-          h[0] = (ratio * fs0 + damp * vtr0) * kinv;
-          h[1] = (ratio * fs1 + damp * vtr1) * kinv;
-          h[2] = (ratio * fs2 + damp * vtr2) * kinv;
-          fs0 *= ratio;
-          fs1 *= ratio;
-          fs2 *= ratio;
-        } else {
-          fs0 = fs1 = fs2 = 0.0;
-        }
-      }
-
-      // forces = Fntot n + fs; torquesi = radi * (-1 * (n x fs))
-      const double F0 = Fntot * nx0 + fs0, F1 = Fntot * nx1 + fs1, F2 = Fntot * nx2 + fs2;
-      const double T0 = -(nx1 * fs2 - nx2 * fs1) * radi;
-      const double T1 = -(nx2 * fs0 - nx0 * fs2) * radi;
-      const double T2 = -(nx0 * fs1 - nx1 * fs0) * radi;
+      double F0, F1, F2, t0, t1, t2, delta;
+      HertzMindlinLaw::contact_force(dx[0], dx[1], dx[2], rsq, radsum, radi, meff, vi[0], vi[1], vi[2], wr0, wr1,
+                                     wr2, kn, dampc, kt, mu, dt, history_update, h[0], h[1], h[2], F0, F1, F2, t0, t1,
+                                     t2, delta);
+      // torquesi = radi * (-1 * (n x fs))
+      const double T0 = t0 * radi, T1 = t1 * radi, T2 = t2 * radi;
       f[i][0] += F0;
       f[i][1] += F1;
       f[i][2] += F2;

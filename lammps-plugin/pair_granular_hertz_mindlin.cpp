@@ -43,6 +43,8 @@
 
 #include "pair_granular_hertz_mindlin.h"
 
+#include "hertz_mindlin_law.h"
+
 #include "rigid_body_masses.h"
 
 #include "atom.h"
@@ -69,8 +71,6 @@
 using namespace LAMMPS_NS;
 using namespace Granular_NS;
 
-// the frame-update threshold of gran_sub_mod_tangential.cpp
-static constexpr double EPSILON = 1e-10;
 
 // the contact model over lanes, two builds (defined after compute())
 // lanes per block: a block's 33 arrays (25 kB) stay in the L1 and L2 caches; measured
@@ -99,69 +99,6 @@ PairGranularHertzMindlin::~PairGranularHertzMindlin()
   memory->destroy(lanes.block);
 }
 
-/* ----------------------------------------------------------------------
-   why this style cannot compute model m ("" if it can)
-------------------------------------------------------------------------- */
-
-std::string PairGranularHertzMindlin::unsupported(GranularModel *m) const
-{
-  if (m->normal_model->name != "hertz/material")
-    return "normal model " + m->normal_model->name + " (only hertz/material)";
-  if (m->damping_model->name != "coeff_restitution")
-    return "damping model " + m->damping_model->name +
-        " (only coeff_restitution; viscoelastic is pair granular's default when none is given)";
-  if (m->tangential_model->name != "mindlin")
-    return "tangential model " + m->tangential_model->name + " (only mindlin)";
-  if (m->tangential_model->coeffs[1] != 1.0)
-    return "tangential mindlin damping ratio xt = " + std::to_string(m->tangential_model->coeffs[1]) +
-        " (only 1.0)";
-  // GranularModel::init() has made every unset sub-model "none"
-  const GranSubMod *rolling = m->sub_models[ROLLING], *twisting = m->sub_models[TWISTING];
-  const GranSubMod *heat = m->sub_models[HEAT];
-  if (rolling && rolling->name != "none")
-    return "rolling model " + rolling->name + " (no rolling resistance)";
-  if (twisting && twisting->name != "none")
-    return "twisting model " + twisting->name + " (no twisting resistance)";
-  if (heat && heat->name != "none") return "heat model " + heat->name + " (no heat conduction)";
-  if (m->limit_damping) return "limit_damping (not supported)";
-  return "";
-}
-
-/* ----------------------------------------------------------------------
-   the constants of model m, bitwise as its sub-models hold them. The
-   normal stiffness and the damping prefactor are protected members (and
-   the former depends on whether the model was mixed), so they are read
-   through the sub-models' public force functions at unit arguments, which
-   return them exactly: k*1*1 and damp*sqrt(1*1/1)*-(-1). The Mindlin
-   stiffness is derived from public coefficients as coeffs_to_local() does.
-------------------------------------------------------------------------- */
-
-PairGranularHertzMindlin::Contact PairGranularHertzMindlin::constants_of(GranularModel *m) const
-{
-  Contact c;
-  m->contact_radius = 1.0;
-  m->delta = 1.0;
-  c.kn = m->normal_model->calculate_forces();
-
-  m->meff = 1.0;
-  m->Fnormal = 1.0;
-  m->vnnr = -1.0;
-  c.damp = m->damping_model->calculate_forces();
-  if (c.damp != m->damping_model->get_damp_prefactor())
-    error->all(FLERR, "Pair granular/hertz/mindlin: damping prefactor probe disagrees");
-
-  // GranSubModTangentialMindlin::coeffs_to_local() with mix_stiffnessG()
-  c.kt = m->tangential_model->coeffs[0];
-  if (c.kt == -1) {
-    const double Emod = m->normal_model->get_emod();
-    const double poiss = m->normal_model->get_poiss();
-    const double factor1 = 2 * (2 - poiss) * (1 + poiss) / Emod;
-    c.kt = 8.0 * (1 / (factor1 + factor1));
-  }
-  c.mu = m->tangential_model->coeffs[2];
-  return c;
-}
-
 /* ---------------------------------------------------------------------- */
 
 void PairGranularHertzMindlin::coeff(int narg, char **arg)
@@ -174,7 +111,7 @@ void PairGranularHertzMindlin::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
   const int i = ilo, j = (jlo > ilo) ? jlo : ilo;
   if (i > ihi || j > jhi) return;    // no pair: PairGranular::coeff has refused already
-  const std::string why = unsupported(models_list[types_indices[i][j]]);
+  const std::string why = HertzMindlinLaw::unsupported(models_list[types_indices[i][j]]);
   if (!why.empty())
     error->all(FLERR, "Pair granular/hertz/mindlin does not compute {}; use pair_style granular", why);
 }
@@ -207,7 +144,7 @@ void PairGranularHertzMindlin::init_style()
   const int n = atom->ntypes + 1;
   if (n != ncontact) {
     delete[] contact;
-    contact = new Contact[n * n];
+    contact = new HertzMindlinLaw::Constants[n * n];
     ncontact = n;
   }
 }
@@ -222,7 +159,7 @@ double PairGranularHertzMindlin::init_one(int i, int j)
   const double cutoff = PairGranular::init_one(i, j);
   GranularModel *m = models_list[types_indices[i][j]];
 
-  const std::string why = unsupported(m);
+  const std::string why = HertzMindlinLaw::unsupported(m);
   if (!why.empty())
     error->all(FLERR, "Pair granular/hertz/mindlin does not compute {} (types {} {}); use pair_style granular",
                why, i, j);
@@ -231,7 +168,7 @@ double PairGranularHertzMindlin::init_one(int i, int j)
     error->all(FLERR, "Pair granular/hertz/mindlin: unexpected history layout (size {}, index {})",
                get_size_history(), m->tangential_model->history_index);
 
-  contact[i * ncontact + j] = contact[j * ncontact + i] = constants_of(m);
+  contact[i * ncontact + j] = contact[j * ncontact + i] = HertzMindlinLaw::constants(m, HertzMindlinLaw::PARTICLE, error);
   return cutoff;
 }
 
@@ -306,7 +243,7 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
     }
     const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
     const double radi = radius[i];
-    const Contact *crow = contact + type[i] * nc;
+    const HertzMindlinLaw::Constants *crow = contact + type[i] * nc;
     // fix sleep: a pair of two sleepers is not computed, its history kept
     const bool i_asleep = mask[i] & sleepbit;
     int *touch = firsttouch[i];
@@ -362,7 +299,7 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
       L.mj[l] = mj;
       L.fi[l] = frozen_i;
       L.fj[l] = (mask[j] & freeze) ? 1.0 : 0.0;
-      const Contact &c = crow[type[j]];
+      const HertzMindlinLaw::Constants &c = crow[type[j]];
       L.kn[l] = c.kn;
       L.damp[l] = c.damp;
       L.kt[l] = c.kt;
@@ -466,16 +403,12 @@ void PairGranularHertzMindlin::scatter(const Pending &p, int newton_pair, int nl
 }
 
 /* ----------------------------------------------------------------------
-   GranularModel::calculate_forces() with hertz/material, coeff_restitution
-   and mindlin (xt = 1) for n contacts of atom i (radius radi, angular
-   velocity wi), one lane each. Comments name the stock statements each
-   block reproduces; keep their operation order. Branches of the stock code
-   (damping's guard, the frame update, the Coulomb cap) are selects here, so
-   the loop vectorises: IEEE sqrt and divide are correctly rounded in vector
-   registers as in scalar ones, so every lane is the scalar result to the
-   bit. Inlined into two kernels, plain (the build's target: SSE2, 2 lanes,
-   on x86-64; NEON on aarch64) and, on x86, AVX2 (4 lanes; FMA is not part
-   of it, and -ffp-contract=off), chosen in init_style().
+   check_contact()'s radsum and Reff, the effective mass and the contact
+   law (HertzMindlinLaw::contact_force) for n contacts of atom i, one lane
+   each, branch-free so the loop vectorises (every lane is the scalar
+   result to the bit). Inlined into two kernels, plain (the build's target:
+   SSE2, 2 lanes, on x86-64; NEON on aarch64) and, on x86, AVX2 (4 lanes;
+   FMA is not part of it, and -ffp-contract=off), chosen in init_style().
 ------------------------------------------------------------------------- */
 
 static inline __attribute__((always_inline)) void contact_lanes(int n, PairGranularHertzMindlin::Lanes &L,
@@ -500,7 +433,6 @@ static inline __attribute__((always_inline)) void contact_lanes(int n, PairGranu
   for (int k = 0; k < n; k++) {
     // check_contact(): radsum, Reff
     const double radi = radi_[k], radj = radj_[k];
-    const double wi0 = wi0_[k], wi1 = wi1_[k], wi2 = wi2_[k];
     const double rsq = dx0[k] * dx0[k] + dx1[k] * dx1[k] + dx2[k] * dx2[k];
     const double radsum = radi + radj;
     const double Reff = radi * radj / radsum;
@@ -511,91 +443,16 @@ static inline __attribute__((always_inline)) void contact_lanes(int n, PairGranu
     meff = (fi_[k] != 0.0) ? mj : meff;
     meff = (fj_[k] != 0.0) ? mi : meff;
 
-    // calculate_forces(): geometry
-    const double r = sqrt(rsq);
-    const double rinv = 1.0 / r;
-    const double delta = radsum - r;
-    const double dR = delta * Reff;
-    const double nx0 = rinv * dx0[k], nx1 = rinv * dx1[k], nx2 = rinv * dx2[k];
+    // surface velocity of the contact from rotation: radi wi + radj wj
+    const double wr0 = radi * wi0_[k] + radj * wj0[k];
+    const double wr1 = radi * wi1_[k] + radj * wj1[k];
+    const double wr2 = radi * wi2_[k] + radj * wj2[k];
 
-    // relative velocity, its normal and tangential parts
-    const double vnnr = vr0[k] * nx0 + vr1[k] * nx1 + vr2[k] * nx2;
-    const double vt0 = vr0[k] - vnnr * nx0, vt1 = vr1[k] - vnnr * nx1, vt2 = vr2[k] - vnnr * nx2;
-
-    // surface velocity from rotation: vtr = vt - (radi wi + radj wj) x n
-    const double wr0 = radi * wi0 + radj * wj0[k];
-    const double wr1 = radi * wi1 + radj * wj1[k];
-    const double wr2 = radi * wi2 + radj * wj2[k];
-    const double vtr0 = vt0 - (wr1 * nx2 - wr2 * nx1);
-    const double vtr1 = vt1 - (wr2 * nx0 - wr0 * nx2);
-    const double vtr2 = vt2 - (wr0 * nx1 - wr1 * nx0);
-
-    // hertz/material: contact radius, elastic normal force
-    const double a = sqrt(dR);
-    const double Fnormal = kn[k] * a * delta;
-
-    // coeff_restitution (Tsuji form): damp sqrt(meff Fn / delta) vn;
-    // sqrt1 = delta > 0 ? MAX(0.0, s) : 0.0
-    const double s = meff * Fnormal / delta;
-    const double sqrt1 = (delta > 0.0) & !(0.0 > s) ? s : 0.0;
-    const double damp = dampc[k] * sqrt(sqrt1);    // mindlin's damp: xt = 1
-    const double Fdamp = -damp * vnnr;
-    const double Fntot = Fnormal + Fdamp;
-
-    // mindlin
-    const double Fscrit = fabs(Fntot) * mu[k];
-    const double k_scaled = kt[k] * a;
-    double h0 = h0_[k], h1 = h1_[k], h2 = h2_[k];
-
-    // (history_update: not in setup) rotate the displacement into the
-    // tangent plane keeping its length, then add this step's slip
-    const double rsht = h0 * nx0 + h1 * nx1 + h2 * nx2;
-    const bool frame = (fabs(rsht) * k_scaled) > (EPSILON * Fscrit);
-    const double shrmag = sqrt(h0 * h0 + h1 * h1 + h2 * h2);
-    const double p0 = h0 - rsht * nx0, p1 = h1 - rsht * nx1, p2 = h2 - rsht * nx2;
-    const double prjmag = sqrt(p0 * p0 + p1 * p1 + p2 * p2);
-    // every candidate value computed, then chosen: no branch (the
-    // unused ones may be inf or NaN, harmlessly)
-    const double ratio_p = shrmag / prjmag;
-    const double scale = (prjmag > 0) ? ratio_p : 0;
-    const double sp0 = scale * p0, sp1 = scale * p1, sp2 = scale * p2;
-    const double q0 = frame ? sp0 : h0, q1 = frame ? sp1 : h1, q2 = frame ? sp2 : h2;
-    const double u0 = q0 + dt * vtr0, u1 = q1 + dt * vtr1, u2 = q2 + dt * vtr2;
-    h0 = (update != 0.0) ? u0 : h0;
-    h1 = (update != 0.0) ? u1 : h1;
-    h2 = (update != 0.0) ? u2 : h2;
-
-    // fs = -damp vtr - k_scaled xi
-    const double fs0 = -damp * vtr0 - k_scaled * h0;
-    const double fs1 = -damp * vtr1 - k_scaled * h1;
-    const double fs2 = -damp * vtr2 - k_scaled * h2;
-
-    // Coulomb: cap fs at mu |Fn|, set the displacement to match (a zero
-    // displacement: no tangential force at all)
-    const double magfs = sqrt(fs0 * fs0 + fs1 * fs1 + fs2 * fs2);
-    const bool cap = magfs > Fscrit;
-    const bool moved = sqrt(h0 * h0 + h1 * h1 + h2 * h2) != 0.0;
-    const double magfs_inv = 1.0 / magfs;
-    const double ratio = Fscrit * magfs_inv;
-    const double kinv = -1.0 / k_scaled;
-    const double c0 = ratio * fs0, c1 = ratio * fs1, c2 = ratio * fs2;
-    const bool slide = cap & moved;
-    const double e0 = (c0 + damp * vtr0) * kinv, e1 = (c1 + damp * vtr1) * kinv;
-    const double e2 = (c2 + damp * vtr2) * kinv;
-    h0_[k] = slide ? e0 : h0;
-    h1_[k] = slide ? e1 : h1;
-    h2_[k] = slide ? e2 : h2;
-    const double g0 = slide ? c0 : (cap ? 0.0 : fs0);
-    const double g1 = slide ? c1 : (cap ? 0.0 : fs1);
-    const double g2 = slide ? c2 : (cap ? 0.0 : fs2);
-
-    // forces = Fntot n + fs; torques = -(n x fs) (r - delta/2) on each
-    f0[k] = Fntot * nx0 + g0;
-    f1[k] = Fntot * nx1 + g1;
-    f2[k] = Fntot * nx2 + g2;
-    t0[k] = -(nx1 * g2 - nx2 * g1);
-    t1[k] = -(nx2 * g0 - nx0 * g2);
-    t2[k] = -(nx0 * g1 - nx1 * g0);
+    double delta;
+    HertzMindlinLaw::contact_force(dx0[k], dx1[k], dx2[k], rsq, radsum, Reff, meff, vr0[k], vr1[k], vr2[k], wr0,
+                                   wr1, wr2, kn[k], dampc[k], kt[k], mu[k], dt, update, h0_[k], h1_[k], h2_[k],
+                                   f0[k], f1[k], f2[k], t0[k], t1[k], t2[k], delta);
+    // lever arms r - delta/2 of the torques on i and j
     di_[k] = radi - 0.5 * delta;
     dj_[k] = radj - 0.5 * delta;
   }

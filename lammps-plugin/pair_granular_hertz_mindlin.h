@@ -14,6 +14,7 @@
 #ifndef LMP_PAIR_GRANULAR_HERTZ_MINDLIN_H
 #define LMP_PAIR_GRANULAR_HERTZ_MINDLIN_H
 
+#include "hertz_mindlin_law.h"
 #include "pair_granular.h"
 
 #include <string>
@@ -48,13 +49,7 @@ class PairGranularHertzMindlin : public PairGranular {
  private:
   int sleep_bit;    // atoms of fix sleep's sleeping group (0: no fix sleep)
   // per type pair constants, read from the stock model of that pair
-  struct Contact {
-    double kn;       // Hertz stiffness: Fn = kn a delta, a = sqrt(delta Reff)
-    double damp;     // coeff_restitution prefactor: Fdamp = -damp sqrt(meff Fn / delta) vn
-    double kt;       // Mindlin stiffness: Ft = -kt a xi
-    double mu;       // Coulomb friction
-  };
-  Contact *contact;    // (ntypes+1)^2, row major by itype
+  HertzMindlinLaw::Constants *contact;    // (ntypes+1)^2, row major by itype
   int ncontact;        // its allocated ntypes+1
   int *touched;        // a block's touching neighbours (indices in their atom's list)
   int maxtouched;      // allocated size of touched and of each lane array
@@ -74,8 +69,6 @@ class PairGranularHertzMindlin : public PairGranular {
   // the contact model over n lanes: an SSE2 or an AVX2 build of one loop
   void (*kernel)(int n, Lanes &, double dt, bool history_update);
 
-  std::string unsupported(Granular_NS::GranularModel *) const;
-  Contact constants_of(Granular_NS::GranularModel *) const;
 };
 
 }    // namespace LAMMPS_NS
