@@ -2,16 +2,22 @@
 """Render a sweep's results into a report folder.
 
 usage: report.py SWEEP_DIR [-o REPORT_DIR] [--published DIR]
+       report.py --runs KEY=VALUE:RUN_DIR [KEY=VALUE:RUN_DIR ...] -o REPORT_DIR
 
-SWEEP_DIR is results/NAME of sweeps/sweep.py (it holds manifest.json). The
-report holds, as PNG and PDF with a caption file giving the provenance:
+SWEEP_DIR is results/NAME of sweeps/sweep.py (it holds manifest.json).
+--runs takes releases run by hand instead (each RUN_DIR holds trajectory.dat;
+KEY is the varied parameter, VALUE its value; scale and LAMMPS version come
+from the trajectories' headers). The report holds, as PNG and PDF with a
+caption file giving the provenance:
   curves.*   seed-averaged z(t) and x(t) with 95 % bands for each value of the
              varied parameter (the paper's Fig. fric layout)
   finals.*   final depth and largest lateral displacement against the
              parameter, mean +- standard error (Fig. young / Fig. rest layout)
   overlay.*  with --published: the simulation against each digitised curve
              (Fig. XZfit), normalised RMSE in nrmse.txt
-and claims.txt, the paper's findings checked on these results.
+finals.txt, each release's final state (how it ended, depth, largest lateral
+displacement, rotation, end time), and claims.txt, the paper's findings
+checked on these results.
 """
 import argparse
 import glob
@@ -51,6 +57,38 @@ def load_sweep(sweep_dir):
     return m, key, dict(sorted(by_value.items()))
 
 
+def load_runs(specs):
+    """(manifest, key, by_value) like load_sweep, from KEY=VALUE:RUN_DIR specs"""
+    keys, by_value = set(), {}
+    for spec in specs:
+        try:
+            kv, path = spec.split(":", 1)
+            key, value = kv.split("=", 1)
+            value = float(value)
+        except ValueError:
+            raise ValueError(f"--runs {spec!r}: expected KEY=VALUE:RUN_DIR, e.g. mu=0.5:results/x/mu0.5") from None
+        keys.add(key)
+        traj = path if os.path.isfile(path) else os.path.join(path, "trajectory.dat")
+        by_value.setdefault(value, []).append(readers.read_trajectory(traj))
+    if len(keys) != 1:
+        raise ValueError(f"--runs: the report draws one varied parameter, these runs give {sorted(keys)}")
+    first = next(iter(by_value.values()))[0].meta
+    manifest = {"name": "runs", "scale": first.get("scale", "?"), "lammps": first.get("lammps"),
+                "bed_policy": "given"}
+    return manifest, keys.pop(), dict(sorted(by_value.items()))
+
+
+def finals_table(key, by_value, records):
+    rows = [f"{key:>8} {'seed':>4} {'ended':>6} {'t_end (s)':>9} {'depth (mm)':>10} {'xmax (mm)':>9} "
+            f"{'angle (rad)':>11} {'floor':>5}"]
+    for v, trs in by_value.items():
+        for tr, r in zip(trs, records[v]):
+            rows.append(f"{v:>8g} {int(tr.meta.get('seed', 0)):>4} {r['ended']:>6} {tr['time'][-1]:>9.4f} "
+                        f"{1e3 * r['depth']:>10.2f} {1e3 * r['xmax']:>9.2f} {r['angle']:>11.4f} "
+                        f"{'yes' if r['floor'] else 'no':>5}")
+    return "\n".join(rows) + "\n"
+
+
 def per_seed_records(trajs):
     return [claims.record_of(tr) for tr in trajs]
 
@@ -72,8 +110,8 @@ def save(fig, out, name, text):
     plt.close(fig)
 
 
-def render(sweep_dir, out, published_dir=None):
-    manifest, key, by_value = load_sweep(sweep_dir)
+def render(sweep_dir, out, published_dir=None, runs=None):
+    manifest, key, by_value = load_runs(runs) if runs else load_sweep(sweep_dir)
     os.makedirs(out, exist_ok=True)
     text = caption(manifest, key, by_value)
 
@@ -107,6 +145,8 @@ def render(sweep_dir, out, published_dir=None):
     fig.suptitle(text, fontsize=6)
     save(fig, out, "finals", text)
 
+    with open(os.path.join(out, "finals.txt"), "w") as f:
+        f.write(text + "\n" + finals_table(key, by_value, records))
     with open(os.path.join(out, "claims.txt"), "w") as f:
         f.write(claims.format_table(claims.check_all({key: records})) + "\n")
 
@@ -136,12 +176,17 @@ def render(sweep_dir, out, published_dir=None):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("sweep_dir")
+    ap.add_argument("sweep_dir", nargs="?")
+    ap.add_argument("--runs", nargs="+", metavar="KEY=VALUE:RUN_DIR", help="releases run by hand")
     ap.add_argument("-o", "--out", default=None)
     ap.add_argument("--published", default=None, help="directory of digitised curves (*.csv)")
     args = ap.parse_args(argv)
+    if bool(args.sweep_dir) == bool(args.runs):
+        ap.error("give either SWEEP_DIR or --runs")
+    if args.runs and not args.out:
+        ap.error("--runs needs -o REPORT_DIR")
     try:
-        out = render(args.sweep_dir, args.out or os.path.join(args.sweep_dir, "report"), args.published)
+        out = render(args.sweep_dir, args.out or os.path.join(args.sweep_dir, "report"), args.published, args.runs)
     except ValueError as e:
         print(f"report: {e}", file=sys.stderr)
         return 2

@@ -309,6 +309,23 @@ def test_report_renders_every_figure_with_provenance(tmp_path):
     assert value == pytest.approx(0.001 / ref.max(), rel=0.02)
 
 
+def test_report_of_runs_by_hand_gives_their_finals(tmp_path):
+    import report
+    runs = [fake_run(tmp_path, mu, 1, 0.05 + 0.01 * (0.9 - mu)) for mu in (0.5, 0.9)]
+    specs = [f"mu={r['params']['mu']}:{os.path.dirname(r['trajectory'])}" for r in runs]
+    out = report.render(None, str(tmp_path / "report"), None, specs)
+    lines = open(os.path.join(out, "finals.txt")).read().splitlines()
+    # caption, header, one row per run; the fake runs end neither at rest nor on the floor
+    assert len(lines) == 4 and "scale tiny" in lines[0]
+    row = lines[2].split()
+    assert row[:3] == ["0.5", "1", "cut"]
+    # depth (1 - e^-6) of 54 mm at t = 0.3 s, to the table's 0.01 mm
+    assert float(row[4]) == pytest.approx(1e3 * 0.054 * (1 - np.exp(-6)), abs=0.006)
+    assert "undecided" in open(os.path.join(out, "claims.txt")).read()
+    with pytest.raises(ValueError, match="KEY=VALUE:RUN_DIR"):
+        report.load_runs(["mu0.5"])
+
+
 def test_error_vs_cost_plot(tmp_path):
     import error_vs_cost
     p = tmp_path / "ladder.csv"
