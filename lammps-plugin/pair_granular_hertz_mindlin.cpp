@@ -191,10 +191,13 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
     comm->forward_comm(this);
   }
 
-  double **x = atom->x;
-  double **v = atom->v;
+  // the per-atom 3-vectors through their contiguous storage (x[i] is
+  // x[0] + 3 i, as LAMMPS allocates them): one load per access instead of
+  // a row pointer and then the value, in loops bound by memory latency
+  const double *x = atom->x ? atom->x[0] : nullptr;
+  const double *v = atom->v ? atom->v[0] : nullptr;
   int *type = atom->type;
-  double **omega = atom->omega;
+  const double *omega = atom->omega ? atom->omega[0] : nullptr;
   double *radius = atom->radius;
   double *rmass = atom->rmass;
   int *mask = atom->mask;
@@ -241,7 +244,7 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
       flush();
       if (jnum > maxtouched) grow_lanes(jnum);
     }
-    const double xi0 = x[i][0], xi1 = x[i][1], xi2 = x[i][2];
+    const double xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
     const double radi = radius[i];
     const HertzMindlinLaw::Constants *crow = contact + type[i] * nc;
     // fix sleep: a pair of two sleepers is not computed, its history kept
@@ -261,7 +264,7 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
       if (i_asleep && (mask[j] & sleepbit)) continue;
 
       // check_contact(): dx = xi - xj, rsq, radsum; touch() is rsq < radsum^2
-      const double dx0 = xi0 - x[j][0], dx1 = xi1 - x[j][1], dx2 = xi2 - x[j][2];
+      const double dx0 = xi0 - x[3 * j], dx1 = xi1 - x[3 * j + 1], dx2 = xi2 - x[3 * j + 2];
       const double rsq = dx0 * dx0 + dx1 * dx1 + dx2 * dx2;
       const double radsum = radi + radius[j];
       const int now = rsq < radsum * radsum;
@@ -283,14 +286,14 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
     double mi = rmass[i];
     if (rigid && rigid[i] > 0.0) mi = rigid[i];
     const double frozen_i = (mask[i] & freeze) ? 1.0 : 0.0;
-    const double wi0 = omega[i][0], wi1 = omega[i][1], wi2 = omega[i][2];
+    const double wi0 = omega[3 * i], wi1 = omega[3 * i + 1], wi2 = omega[3 * i + 2];
     for (int k = 0; k < n; k++) {
       const int jj = tlist[k];
       const int j = jlist[jj] & NEIGHMASK;
       const int l = base + k;
-      L.dx0[l] = xi0 - x[j][0];
-      L.dx1[l] = xi1 - x[j][1];
-      L.dx2[l] = xi2 - x[j][2];
+      L.dx0[l] = xi0 - x[3 * j];
+      L.dx1[l] = xi1 - x[3 * j + 1];
+      L.dx2[l] = xi2 - x[3 * j + 2];
       L.radi[l] = radi;
       L.radj[l] = radius[j];
       double mj = rmass[j];
@@ -304,15 +307,15 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
       L.damp[l] = c.damp;
       L.kt[l] = c.kt;
       L.mu[l] = c.mu;
-      L.vr0[l] = v[i][0] - v[j][0];
-      L.vr1[l] = v[i][1] - v[j][1];
-      L.vr2[l] = v[i][2] - v[j][2];
+      L.vr0[l] = v[3 * i] - v[3 * j];
+      L.vr1[l] = v[3 * i + 1] - v[3 * j + 1];
+      L.vr2[l] = v[3 * i + 2] - v[3 * j + 2];
       L.wi0[l] = wi0;
       L.wi1[l] = wi1;
       L.wi2[l] = wi2;
-      L.wj0[l] = omega[j][0];
-      L.wj1[l] = omega[j][1];
-      L.wj2[l] = omega[j][2];
+      L.wj0[l] = omega[3 * j];
+      L.wj1[l] = omega[3 * j + 1];
+      L.wj2[l] = omega[3 * j + 2];
       const double *history = &allhistory[3 * jj];
       L.h0[l] = history[0];
       L.h1[l] = history[1];
@@ -351,8 +354,9 @@ bigint PairGranularHertzMindlin::scale_tangential_history(double s)
 
 void PairGranularHertzMindlin::scatter(const Pending &p, int newton_pair, int nlocal)
 {
-  double **f = atom->f;
-  double **torque = atom->torque;
+  // contiguous storage, as in compute()
+  double *f = atom->f[0];
+  double *torque = atom->torque[0];
   double *special_lj = force->special_lj;
   const Lanes &L = lanes;
   const int i = p.i;
@@ -383,19 +387,19 @@ void PairGranularHertzMindlin::scatter(const Pending &p, int newton_pair, int nl
       tj2 *= factor_lj;
     }
 
-    f[i][0] += fx;
-    f[i][1] += fy;
-    f[i][2] += fz;
-    torque[i][0] += ti0;
-    torque[i][1] += ti1;
-    torque[i][2] += ti2;
+    f[3 * i] += fx;
+    f[3 * i + 1] += fy;
+    f[3 * i + 2] += fz;
+    torque[3 * i] += ti0;
+    torque[3 * i + 1] += ti1;
+    torque[3 * i + 2] += ti2;
     if (newton_pair || j < nlocal) {
-      f[j][0] -= fx;
-      f[j][1] -= fy;
-      f[j][2] -= fz;
-      torque[j][0] += tj0;
-      torque[j][1] += tj1;
-      torque[j][2] += tj2;
+      f[3 * j] -= fx;
+      f[3 * j + 1] -= fy;
+      f[3 * j + 2] -= fz;
+      torque[3 * j] += tj0;
+      torque[3 * j + 1] += tj1;
+      torque[3 * j + 2] += tj2;
     }
 
     if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, fx, fy, fz, L.dx0[k], L.dx1[k], L.dx2[k]);
