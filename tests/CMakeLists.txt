@@ -196,7 +196,10 @@ set(BAD_DECK_VALUES
   "width|0.001|ERROR: width = 0.001: the cell width must be >= 4 rhi = 0.013 m"
   "gap|0.001|ERROR: gap = 0.001: the cell gap must be >= 2 rhi = 0.0065 m"
   "safety|2|ERROR: safety = 2: the stability fraction must be in"
-  "sleep|maybe|ERROR: sleep = maybe: give yes or no")
+  "sleep|maybe|ERROR: sleep = maybe: give yes or no"
+  "styles|fast|ERROR: styles = fast: give plugin or stock"
+  "pair|stock|ERROR: -var pair, walls and rigid are one switch now: -var styles plugin .the default. or stock"
+  "walls|cell|ERROR: -var pair, walls and rigid are one switch now")
 foreach(bad ${BAD_DECK_VALUES})
   string(REPLACE "|" ";" parts "${bad}")
   list(GET parts 0 var)

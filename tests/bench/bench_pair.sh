@@ -26,7 +26,7 @@ ke_end() { grep -B1 "^Loop time" "$1" | tail -2 | head -1 | awk '{print $2}'; }
 declare -A pair loop ke
 for p in stock fast; do
   log="$out/log.$p"
-  lmp -in ../tests/bench/in.bench_pair -var bed "$bed" -var pair "$p" -var steps "$steps" -log "$log" > "$out/screen.$p" 2>&1
+  lmp -in ../tests/bench/in.bench_pair -var bed "$bed" -var styles "$([ "$p" = fast ] && echo plugin || echo stock)" -var steps "$steps" -log "$log" > "$out/screen.$p" 2>&1
   pair[$p]=$(pair_s "$log") loop[$p]=$(loop_s "$log")
   ke[$p]=$(ke_end "$log")
 done
