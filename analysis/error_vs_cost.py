@@ -40,15 +40,27 @@ def read_table(path):
     return out
 
 
+def number_points(ax, key_ax, labels, fontsize=7):
+    """Mark points (text, x, y) with numbers in order of x, and list the
+    numbers with their texts in key_ax: short marks do not run into each
+    other where points crowd, and every name stays readable."""
+    rows = []
+    for k, (text, x, y) in enumerate(sorted(labels, key=lambda t: (t[1], t[2])), 1):
+        ax.annotate(str(k), (x, y), xytext=(3, 3), textcoords="offset points", fontsize=fontsize)
+        rows.append(f"{k:>2}  {text}")
+    key_ax.axis("off")
+    key_ax.text(0, 1, "\n".join(rows), va="top", ha="left", fontsize=fontsize, family="monospace",
+                transform=key_ax.transAxes)
+
+
 def plot(rows, out, target=0.03, speedup=None):
     """speedup: also mark the run time that many times below the reference's."""
-    fig, ax = plt.subplots(figsize=(6, 4.5), constrained_layout=True)
+    fig, (ax, key_ax) = plt.subplots(1, 2, figsize=(9, 5.5), gridspec_kw={"width_ratios": [3, 1]},
+                                     constrained_layout=True)
     ref = [r for r in rows if r["nrmse_z"] == 0 and r["nrmse_x"] == 0]
     pts = [r for r in rows if r not in ref]
     for key, marker in (("nrmse_z", "o"), ("nrmse_x", "s")):
         ax.loglog([r["wall_s"] for r in pts], [r[key] for r in pts], marker, label=key.replace("nrmse_", "NRMSE "))
-    for r in pts:
-        ax.annotate(r["setting"], (r["wall_s"], max(r["nrmse_z"], r["nrmse_x"])), fontsize=7)
     scatter = max(max(r["scatter_z"], r["scatter_x"]) for r in rows)
     ax.axhline(scatter, color="gray", ls=":", label=f"seed scatter {scatter:.3g}")
     ax.axhline(target, color="red", ls="--", label=f"target {target}")
@@ -58,7 +70,8 @@ def plot(rows, out, target=0.03, speedup=None):
             ax.axvline(r["wall_s"] / speedup, color="red", lw=0.8, ls="--", label=f"{speedup:g}x less run time")
     ax.set_xlabel("run time on one core (s)")
     ax.set_ylabel("normalised RMSE against the reference")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="lower right")
+    number_points(ax, key_ax, [(r["setting"], r["wall_s"], max(r["nrmse_z"], r["nrmse_x"])) for r in pts])
     fig.savefig(out, dpi=130)
     plt.close(fig)
     return out

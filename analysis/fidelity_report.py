@@ -60,6 +60,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+import averaging  # noqa: E402
 import error_vs_cost  # noqa: E402
 import readers  # noqa: E402
 from published import nrmse  # noqa: E402
@@ -465,20 +466,47 @@ def report(d, src, outdir):
                 e = [0.0, 0.0] if n == o else compare(done[n], done[o])
                 f.write(",".join([n] + [f"{v:.6g}" for v in (sum(cost[n]), *e, *sc)]) + "\n")
         error_vs_cost.plot(error_vs_cost.read_table(path), path[:-len(".csv")] + ".png", speedup=TARGET_SPEEDUP)
-    fig, axs = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
+    curves_png = curves_figure(runs, done, ensembles(d), os.path.join(outdir, "fidelity_curves.png"))
+    return csv, md, png, curves_png
+
+
+def curves_figure(runs, done, ens, path):
+    """z(t) and x(t): each ensemble as its mean and its 95 % interval (one colour, in the legend), the runs outside any ensemble as thin grey
+    lines, the reference bold; the legend under the panels, so no data is
+    covered whatever the number of runs."""
+    fig, axs = plt.subplots(1, 2, figsize=(11, 4.6))
+    members = {m for ms in ens.values() for m in ms}
     for n, (t, z, x, _) in done.items():
-        style = dict(lw=2.2, color="k") if n == "reference" else dict(lw=1)
-        axs[0].plot(t, z * 1e3, label=runs[n].get("label", n), **style)
+        if n in members:
+            continue
+        style = dict(lw=2.2, color="k", label=runs[n].get("label", n), zorder=3) if n == "reference" else \
+            dict(lw=0.7, color="0.6", zorder=1)
+        axs[0].plot(t, z * 1e3, **style)
+        style.pop("label", None)
         axs[1].plot(t, x * 1e3, **style)
+    if any(n not in members and n != "reference" for n in done):
+        axs[0].plot([], [], lw=0.7, color="0.6", label="single runs (one setting, one bed)")
+    for name, ms in ens.items():
+        have = [m for m in ms if m in done]
+        if not have:
+            continue
+        for k, a in ((1, axs[0]), (2, axs[1])):
+            avg = averaging.seed_average([(done[m][0], done[m][k] * 1e3) for m in have])
+            line, = a.plot(avg["t"], avg["mean"], lw=1.8 if name == "reference" else 1.4, zorder=2,
+                           label=f"{name}: mean of {avg['n']} beds (band: its 95 % interval)" if k == 1 else None)
+            a.fill_between(avg["t"], avg["lo"], avg["hi"], color=line.get_color(), alpha=0.2, lw=0)
     axs[0].set_ylabel("penetration z (mm)")
     axs[1].set_ylabel("horizontal displacement x (mm)")
     for a in axs:
         a.set_xlabel("time (s)")
-    axs[0].legend(fontsize=7)
-    curves_png = os.path.join(outdir, "fidelity_curves.png")
-    fig.savefig(curves_png, dpi=120)
+    handles, labels = axs[0].get_legend_handles_labels()
+    ncol = 2 if len(labels) > 3 else 1
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=8, frameon=False)
+    rows = -(-len(labels) // ncol)
+    fig.subplots_adjust(left=0.07, right=0.98, top=0.96, bottom=0.14 + 0.045 * rows, wspace=0.25)
+    fig.savefig(path, dpi=120)
     plt.close(fig)
-    return csv, md, png, curves_png
+    return path
 
 
 def main(argv=None):

@@ -258,6 +258,33 @@ def test_study_cost_arithmetic(tmp_path):
     assert study_cost.timestep_rule(5e9, 0.1, 1e9) > 3 * dt
 
 
+# --- figures --------------------------------------------------------------------
+
+def assert_fills(png, share=0.8):
+    """The figure's content (non-white pixels) spans at least `share` of the
+    image's width and of its height: no panels squeezed into a corner under
+    a legend. 0.8 leaves the margins matplotlib keeps around axes and labels."""
+    import matplotlib.image as mpimg
+    img = mpimg.imread(png)[:, :, :3]
+    ink = img.sum(axis=2) < 2.9
+    rows, cols = np.where(ink)
+    h, w = ink.shape
+    assert (rows.max() - rows.min()) / h >= share, f"{png}: content spans {(rows.max() - rows.min()) / h:.2f} of the height"
+    assert (cols.max() - cols.min()) / w >= share, f"{png}: content spans {(cols.max() - cols.min()) / w:.2f} of the width"
+
+
+def test_fidelity_curves_fill_their_figure_with_many_runs(tmp_path):
+    import fidelity_report
+    t = np.linspace(0, 0.15, 151)
+    done = {f"run{k}": (t, 0.4 * t * (1 + 0.01 * k), 0.1 * np.maximum(t - 0.05, 0) * (1 + 0.02 * k), {})
+            for k in range(30)}
+    done["reference"] = (t, 0.4 * t, 0.1 * np.maximum(t - 0.05, 0), {})
+    runs = {n: {"label": f"setting {n}, bed 1, relaxed 0.02 s"} for n in done}
+    ens = {"reference": ["reference", "run0"], "cheap": ["run1", "run2", "run3"]}
+    png = fidelity_report.curves_figure(runs, done, ens, str(tmp_path / "curves.png"))
+    assert_fills(png)
+
+
 # --- the report, on a constructed sweep -------------------------------------------
 
 def fake_run(tmp_path, mu, seed, depth):
@@ -336,6 +363,7 @@ def test_error_vs_cost_plot(tmp_path):
     assert [r["setting"] for r in rows] == ["reference", "E/10", "E/100"]
     out = error_vs_cost.plot(rows, str(tmp_path / "ladder.png"))
     assert os.path.getsize(out) > 0
+    assert_fills(out)
     (tmp_path / "bad.csv").write_text("setting,wall\nx,1\n")
     with pytest.raises(ValueError, match="header must be"):
         error_vs_cost.read_table(str(tmp_path / "bad.csv"))
