@@ -185,6 +185,7 @@ set_tests_properties(deck.dt_user_negative_is_refused PROPERTIES
 # its value and the allowed range
 set(BAD_DECK_VALUES
   "mu|-1|ERROR: mu = -1: the friction coefficient must be >= 0"
+  "mu_wall|-1|ERROR: mu_wall = -1: the walls friction coefficient must be >= 0"
   "E|0|ERROR: E = 0: Young modulus must be > 0 Pa"
   "e|1.5|ERROR: e = 1.5: the restitution coefficient must be in .0, 1."
   "e|0|ERROR: e = 0: the restitution coefficient must be in"
