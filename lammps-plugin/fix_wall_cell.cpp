@@ -83,8 +83,7 @@ static int plane_keyword(const char *s)
 
 FixWallCell::FixWallCell(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), model(nullptr), history(nullptr), touching(nullptr),
-    fix_rigid(nullptr), mass_rigid(nullptr), nmax(0), fast(0), force_generic(0), fast_kn(0.0), fast_damp(0.0),
-    fast_kt(0.0), fast_mu(0.0)
+    fix_rigid(nullptr), mass_rigid(nullptr), nmax(0), fast(0), force_generic(0), law{0.0, 0.0, 0.0, 0.0}
 {
   if (narg < 5) utils::missing_cmd_args(FLERR, "fix wall/cell", error);
   if (!atom->omega_flag) error->all(FLERR, "Fix wall/cell requires atom attribute omega");
@@ -286,11 +285,7 @@ void FixWallCell::choose_path()
     return;
   }
 
-  const HertzMindlinLaw::Constants c = HertzMindlinLaw::constants(model, HertzMindlinLaw::WALL, error);
-  fast_kn = c.kn;
-  fast_damp = c.damp;
-  fast_kt = c.kt;
-  fast_mu = c.mu;
+  law = HertzMindlinLaw::constants(model, HertzMindlinLaw::WALL, error);
   fast = 1;
 }
 
@@ -440,7 +435,7 @@ void FixWallCell::post_force_fast()
 {
   const double history_update = (update->setupflag == 0) ? 1.0 : 0.0;    // not in setup
   const double dt = model->dt;
-  const double kn = fast_kn, dampc = fast_damp, kt = fast_kt, mu = fast_mu;
+  const double kn = law.kn, dampc = law.damp, kt = law.kt, mu = law.mu;
 
   double **x = atom->x, **v = atom->v, **f = atom->f;
   double **omega = atom->omega, **torque = atom->torque;

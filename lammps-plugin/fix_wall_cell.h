@@ -16,6 +16,7 @@
 #define LMP_FIX_WALL_CELL_H
 
 #include "fix.h"
+#include "hertz_mindlin_law.h"
 
 #include <string>
 #include <vector>
@@ -82,10 +83,7 @@ class FixWallCell : public Fix {
   // mindlin xt = 1, nothing else) inlined; see post_force_fast()
   int fast;                  // 1: post_force() runs post_force_fast()
   int force_generic;         // HELESHAW_WALL_GENERIC set when the fix was defined
-  double fast_kn;            // hertz/material wall stiffness (4/3 E*)
-  double fast_damp;          // coeff_restitution prefactor
-  double fast_kt;            // mindlin wall stiffness
-  double fast_mu;            // mindlin friction coefficient
+  HertzMindlinLaw::Constants law;    // the fast path's constants for a wall contact
   int sleepbit;    // atoms of fix sleep's sleeping group (0: no fix sleep)
   void choose_path();
   void post_force_fast();
