@@ -71,19 +71,35 @@ def floor_reached(mu):
     claim = "floor reached for mu <= 0.1, not for mu >= 0.25"
     low = [r for v, rs in mu.items() if v <= 0.1 for r in rs]
     high = [r for v, rs in mu.items() if v >= 0.25 for r in rs]
-    if not low or not high:
+    if not low and not high:
         return (claim, "missing mu values", "undecided")
-    cut = _undecided_by_cut(claim, [low, high])
+    # one side alone can refute the claim, not confirm it
+    decided = [rs for rs in (low, high) if rs and not _cut(rs)]
+    if not decided:
+        return _undecided_by_cut(claim, [low, high])
+    parts, refuted = [], False
+    if low and not _cut(low):
+        fl = _frac_floor(low)
+        parts.append(f"floor reached in {fl:.0%} of runs with mu <= 0.1")
+        refuted |= fl <= 0.2
+    if high and not _cut(high):
+        fh = _frac_floor(high)
+        parts.append(f"{fh:.0%} with mu >= 0.25")
+        refuted |= fh >= 0.8
+    cut = _cut(low) + _cut(high)
+    missing = [name for name, rs in (("mu <= 0.1", low), ("mu >= 0.25", high)) if not rs]
     if cut:
-        return cut
-    fl, fh = _frac_floor(low), _frac_floor(high)
-    measured = f"floor reached in {fl:.0%} of runs with mu <= 0.1, {fh:.0%} with mu >= 0.25"
-    if fl >= 0.8 and fh <= 0.2:
-        verdict = "holds"
-    elif fl <= 0.2 or fh >= 0.8:
+        parts.append(f"{cut} runs cut off (neither at rest nor on the floor)")
+    if missing:
+        parts.append(f"no runs with {missing[0]}")
+    measured = ", ".join(parts)
+    if refuted:
         verdict = "fails"
-    else:
+    elif len(decided) < 2 or cut:
         verdict = "undecided"
+    else:
+        fl, fh = _frac_floor(low), _frac_floor(high)
+        verdict = "holds" if fl >= 0.8 and fh <= 0.2 else "undecided"
     return (claim, measured, verdict)
 
 

@@ -170,6 +170,18 @@ def test_claims_fail_when_violated():
     assert verdicts["weak effect of e (e > 0.05) on the final depth (< 15% over the sweep)"] == "fails"
 
 
+def test_high_friction_on_the_floor_refutes_the_floor_claim_alone():
+    # mu 0.5 and 0.9 both landed on the floor, no low-mu runs yet: the claim's
+    # second half already fails; with both off the floor it stays undecided
+    landed = {0.5: runs(0.39, 0.05, True, seed=1), 0.9: runs(0.39, 0.05, True, seed=2)}
+    rows = {r[0]: r for r in claims.check_all({"mu": landed})}
+    row = rows["floor reached for mu <= 0.1, not for mu >= 0.25"]
+    assert row[2] == "fails" and "100% with mu >= 0.25" in row[1] and "no runs with mu <= 0.1" in row[1]
+    stopped = {0.5: runs(0.20, 0.05, False, seed=1), 0.9: runs(0.15, 0.05, False, seed=2)}
+    rows = {r[0]: r[2] for r in claims.check_all({"mu": stopped})}
+    assert rows["floor reached for mu <= 0.1, not for mu >= 0.25"] == "undecided"
+
+
 def test_claims_undecided_when_seeds_cannot_tell():
     noisy = {0.25: runs(0.056, 0.025, False, n=3, noise=0.01, seed=1),
              0.50: runs(0.055, 0.025, False, n=3, noise=0.01, seed=2)}
