@@ -91,6 +91,14 @@ add_test(NAME deck.pour_tiny
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
           ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/tiny pour -var scale tiny -var seed 1)
 set_tests_properties(deck.pour_tiny PROPERTIES FIXTURES_SETUP tiny_bed TIMEOUT 600)
+# a release ends once the intruder's bottom is within floor_gap of the floor:
+# the tiny bed is 16 mm deep, so 20 mm ends it at the first check (1 ms)
+add_test(NAME deck.release_ends_on_the_floor
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
+          ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/floor release -var floor_gap 0.02 -var maxtime 0.01)
+set_tests_properties(deck.release_ends_on_the_floor PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 300
+  ENVIRONMENT "BED_FROM=${DECK_OUT}/tiny;MIN_ROWS=2"
+  PASS_REGULAR_EXPRESSION "RELEASE time 0.0010 s .* on_floor 1 ")
 foreach(mu 0.9 0.05)
   add_test(NAME deck.release_stiff_mu${mu}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp

@@ -2,7 +2,8 @@
 # Run a deck through the project's lmp wrapper and check what it must leave.
 # usage: deck_test.sh LMP INPUTS_DIR OUT_DIR pour|release [-var ...]
 # BED_FROM=DIR: release into a copy of the bed in DIR (OUT_DIR gets the copy),
-# so several releases can share one bed and run at the same time.
+# so several releases can share one bed and run at the same time. MIN_ROWS:
+# the trajectory rows a release must write (default 5).
 set -euo pipefail
 lmp=$1 inputs=$2 out=$3 what=$4
 shift 4
@@ -24,7 +25,7 @@ case $what in
     test -s "$out/trajectory.dat" || { echo "FAIL: no trajectory.dat"; exit 1; }
     grep -q "^# lammps 20250204 commit [0-9a-f]" "$out/trajectory.dat" || { echo "FAIL: no provenance header"; exit 1; }
     rows=$(grep -vc "^#" "$out/trajectory.dat")
-    [ "$rows" -ge 5 ] || { echo "FAIL: only $rows trajectory rows"; exit 1; }
+    [ "$rows" -ge "${MIN_ROWS:-5}" ] || { echo "FAIL: only $rows trajectory rows"; exit 1; }
     # 21 columns in every row
     awk '!/^#/ && NF != 21 {bad=1} END {exit bad}' "$out/trajectory.dat" || { echo "FAIL: ragged rows"; exit 1; }
     cat "$out/release.summary"

@@ -154,6 +154,12 @@ def test_record_of_a_trajectory_reads_rest_and_the_floor_force(tmp_path):
     assert plunge["ended"] == "cut" and plunge["floor"] is False
     landed = claims.record_of(traj([row(0.0, 0.0, 0, 0.0), row(0.1, 0.05, 0, 0.3)]))
     assert landed["ended"] == "floor" and landed["floor"] is True
+    # bottom (zcm - R) within the header's floor_gap of the floor: on the floor, no floor force needed
+    head_gap = head.replace("mu 0.5\n", "mu 0.5 R 0.0375 floor_gap 0.0065\n")
+    p = tmp_path / "g.dat"
+    low = [0.1, 0, 0, 0.0375 + 0.005, 0, 0.3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 5, 0, 0.0]
+    p.write_text(head_gap + " ".join(str(v) for v in row(0.0, 0.0, 0, 0.0)) + "\n" + " ".join(str(v) for v in low) + "\n")
+    assert claims.record_of(readers.read_trajectory(str(p)))["ended"] == "floor"
     stopped = claims.record_of(traj([row(0.0, 0.0, 0, 0.0), row(0.1, 0.04, 1, 0.0)]))
     assert stopped["ended"] == "rest" and stopped["floor"] is False
     assert stopped["depth"] == 0.04 and abs(stopped["xmax"] - 1e-4) < 1e-12 and stopped["angle"] == 0.1

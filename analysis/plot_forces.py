@@ -1,0 +1,80 @@
+#!/usr/bin/env python3
+"""What holds the intruder up: the vertical forces on it against its depth.
+
+usage: plot_forces.py TRAJECTORY [TRAJECTORY ...] [--mass M] [-o FIGURE.png]
+
+For each release (trajectory.dat from inputs/in.release): the grains' vertical
+force on the intruder (fgrain_z), the walls' (fwall_z, the plates and side
+walls; the floor's, ffloor_z, apart) and their sum, against the penetration,
+with the intruder's weight M g (the mass from --mass, default the header's M).
+Where the sum stays below the weight the intruder accelerates downwards; it
+stops above the floor only where the bed's resistance grows past its weight.
+Forces are averaged over windows of 5 rows (the rows are instantaneous
+values; contact forces jump from step to step). Prints, per release, the mean
+resistance in depth bands of 25 mm.
+"""
+import argparse
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from readers import read_trajectory  # noqa: E402
+
+G = 9.81
+
+
+def smooth(y, n=5):
+    if len(y) < n:
+        return y
+    k = np.ones(n) / n
+    return np.convolve(y, k, mode="same")
+
+
+def bands(depth, force, width=0.025):
+    out = []
+    for lo in np.arange(0.0, depth.max() + width, width):
+        m = (depth >= lo) & (depth < lo + width)
+        if m.sum() >= 3:
+            out.append((lo, lo + width, float(force[m].mean())))
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("trajectories", nargs="+")
+    ap.add_argument("--mass", type=float, default=None, help="intruder mass (kg); default: the header's M")
+    ap.add_argument("-o", "--output", default=None)
+    args = ap.parse_args(argv)
+    fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
+    weight = None
+    for path in args.trajectories:
+        tr = read_trajectory(path)
+        mass = args.mass or float(tr.meta.get("M", "nan"))
+        weight = mass * G
+        depth = tr["penetration"]
+        grains = smooth(tr["fgrain_z"])
+        walls = smooth(tr["fwall_z"])
+        label = " ".join(f"{k} {tr.meta[k]}" for k in ("mu", "mu_wall", "E") if k in tr.meta)
+        line, = ax.plot(1e3 * depth, grains + walls, lw=1.4, label=f"{label}: grains + walls")
+        ax.plot(1e3 * depth, grains, lw=0.8, ls="--", color=line.get_color(), label=f"{label}: grains")
+        print(f"{path}: {label}; weight {weight:.3f} N; mean upward force of grains and walls by depth:")
+        for lo, hi, f in bands(depth, grains + walls):
+            print(f"  {1e3 * lo:5.0f}-{1e3 * hi:3.0f} mm: {f:.3f} N ({f / weight:.2f} of the weight)")
+    if weight:
+        ax.axhline(weight, color="k", lw=0.8, label=f"weight M g = {weight:.2f} N")
+    ax.set_xlabel("penetration z (mm)")
+    ax.set_ylabel("upward force on the intruder (N)")
+    ax.legend(fontsize=7, loc="lower right")
+    out = args.output or os.path.join(os.path.dirname(os.path.abspath(args.trajectories[0])), "forces.png")
+    fig.savefig(out, dpi=120)
+    print(f"figure: {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
