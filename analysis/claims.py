@@ -19,14 +19,18 @@ import numpy as np
 def record_of(tr):
     """The final state of one release (a readers.Trajectory). 'floor': the
     floor's contact force on the intruder (column ffloor_z, the compute's
-    floor force) or its bottom within the header's floor_gap of the floor; a
-    trajectory with neither (written before they existed) has floor None and,
-    unless at rest, counts as cut."""
+    floor force) or its bottom within the header's floor_gap of the floor (two
+    largest grain radii, rhi, if the header has none); a trajectory with
+    neither the column nor R and rhi has floor None and, unless at rest,
+    counts as cut."""
     rest = bool(tr["rest"][-1] > 0.5)
     floor = bool(tr["ffloor_z"][-1] > 0.0) if "ffloor_z" in tr.columns else None
     # in.release also ends a release whose bottom is within floor_gap of the
-    # floor (one layer of grains beneath: the paper's "hits the bottom")
+    # floor (one layer of grains beneath: the paper's "hits the bottom");
+    # trajectories without it in their header get the deck's default, 2 rhi
     gap, radius = tr.meta.get("floor_gap"), tr.meta.get("R")
+    if gap is None and tr.meta.get("rhi") is not None:
+        gap = 2 * float(tr.meta["rhi"])
     if gap is not None and radius is not None and "zcm" in tr.columns:
         floor = bool(floor) or bool(tr["zcm"][-1] - float(radius) < float(gap))
     ended = "rest" if rest else ("floor" if floor else "cut")
