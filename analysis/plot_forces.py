@@ -59,7 +59,8 @@ def main(argv=None):
         depth = tr["penetration"]
         grains = smooth(tr["fgrain_z"])
         walls = smooth(tr["fwall_z"])
-        label = " ".join(f"{k} {tr.meta[k]}" for k in ("mu", "mu_wall", "E") if k in tr.meta)
+        label = " ".join(f"{k} {tr.meta[k]:g}" if isinstance(tr.meta[k], float) else f"{k} {tr.meta[k]}"
+                         for k in ("mu", "mu_wall", "E") if k in tr.meta)
         line, = ax.plot(1e3 * depth, grains + walls, lw=1.4, label=f"{label}: grains + walls")
         ax.plot(1e3 * depth, grains, lw=0.8, ls="--", color=line.get_color(), label=f"{label}: grains")
         print(f"{path}: {label}; weight {weight:.3f} N; mean upward force of grains and walls by depth:")
