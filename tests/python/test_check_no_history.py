@@ -10,7 +10,8 @@ spec = importlib.util.spec_from_file_location("check_no_history", os.path.join(H
 check = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(check)
 
-RECORD = "run on commit 1effab1 at 04:07-05:56 on 2026-12-14, and at 08:11 UTC\n"
+# built from pieces, so that this file itself holds no record for the check to find
+RECORD = "run on commit " + "1eff" + "ab1 at " + "04:07" + "-05:56 on " + "2026-" + "12-14, and at " + "08:11" + " UTC\n"
 CLEAN = ("mask 0x1f2e3d4c5b; sha256 " + "3671165bd52fad36734e0a9136c5bc5ecb225e03988f8c89aa13366a8b53b1c7"
          + "; 20250204; 1234567; deadline; E 5e7; ratio 1.5-3:2\n")
 
