@@ -9,6 +9,7 @@ as the caption.
 """
 import argparse
 import sys
+import textwrap
 
 import matplotlib
 
@@ -33,7 +34,7 @@ def main(argv=None):
     axes[1].set_xlabel("t (s)")
     axes[1].set_ylabel("horizontal displacement x (mm)")
     prov = " ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in tr.meta.items())
-    fig.suptitle(prov, fontsize=6)
+    fig.suptitle("\n".join(textwrap.wrap(prov, 150)), fontsize=6)
     out = args.output or args.trajectory.rsplit(".", 1)[0] + ".png"
     fig.savefig(out, dpi=120, metadata={"Description": prov})
     print(f"figure: {out}")
