@@ -121,6 +121,16 @@ void FixDemGuard::end_of_step()
 
 void FixDemGuard::check()
 {
+  // lost atoms: LAMMPS itself sees them only at thermo output (thermo_modify
+  // lost) and write_restart refuses to write then, naming no cause
+  bigint mine_n = atom->nlocal, all_n = 0;
+  MPI_Allreduce(&mine_n, &all_n, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (all_n != atom->natoms)
+    error->all(FLERR,
+               "Fix dem/guard: {} of {} atoms lost by step {} (time {:.6g}): an atom left the box, through a "
+               "wall or an open side, or moved farther than the neighbor skin in one step; lower the timestep "
+               "or enlarge the box, and check the largest overlap",
+               atom->natoms - all_n, atom->natoms, update->ntimestep, update->atime + (update->ntimestep - update->atimestep) * update->dt);
   NeighList *list = force->pair->list;
   double **x = atom->x;
   double *radius = atom->radius;

@@ -50,6 +50,19 @@ TEST_F(GuardTest, StopsPastTheBoundNamingTheRemedy)
   EXPECT_NE(msg.find("atoms 1 (type 1) and 2 (type 1) at (0.0047, 0.005, 0.005)"), std::string::npos) << msg;
 }
 
+// A grain flying out of a closed box (no walls: boundary f) is lost; LAMMPS
+// says so only at thermo output, and write_restart then refuses naming no
+// cause. The guard stops at its next check, counting and saying what to change.
+TEST_F(GuardTest, StopsWhenAtomsAreLostNamingTheRemedy)
+{
+  two_grains("0.02 0 0.02 0 0.02", "0.005 0.01 0.01", "0.0195 0.01 0.01");
+  cmds({"velocity all set 1.0 0 0 units box", "timestep 1e-5", "thermo_modify lost ignore"});
+  // the second grain crosses x = 0.02 within 50 steps (0.5 mm at 1 m/s)
+  auto msg = error_of(lmp, {"fix guard all dem/guard 100 overlap 0.9", "run 200"});
+  EXPECT_NE(msg.find("1 of 2 atoms lost by step 100"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("lower the timestep or enlarge the box"), std::string::npos) << msg;
+}
+
 // Two grains 3 cm above a floor, under gravity: energy m g z + m v^2 / 2
 class EnergyGuardTest : public GuardTest {
  protected:
