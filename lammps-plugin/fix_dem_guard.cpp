@@ -16,32 +16,47 @@
    `thermo_modify lost error` stops that run.
 
    energy G: also the group's mechanical energy, kinetic (translation and
-   rotation of the spheres) plus gravitational (every fix gravity). In a
-   granular system it can only rise by releasing stored elastic energy, which
-   is small, so a rise of more than G m g r_max above its lowest value in the
-   run (m the group's mass, r_max its largest radius: lifting every grain by
-   G largest radii) means the integration creates energy, and the run stops.
-   The lowest value restarts whenever the atom count changes (a pour inserts
+   rotation of the spheres) plus gravitational (every fix gravity) plus the
+   elastic energy of the Hertz normal contacts, (2/5) Fn delta, of the pairs
+   and of fix wall/cell's planes. Damped contacts only lose energy, so a rise
+   of more than G m g r_max above its lowest value in the run (m the group's
+   mass, r_max its largest radius: lifting every grain by G largest radii)
+   means the integration creates energy, and the run stops. The elastic term
+   matters where a heavy body lands: the grains beneath it store much of its
+   kinetic energy for a moment and give part of it back (the damping acts
+   through the small grain's mass), which kinetic and gravitational energy
+   alone would count as created. Atoms of a rigid body (fix rigid, rigid/
+   single) count through their body: its translational and rotational
+   kinetic energy with the body's own inertia, its weight at its centre of
+   mass. The tangential (Mindlin) energy is not
+   counted: it is capped by friction and small beside the normal one. Walls
+   of other styles (fix wall/gran) are not counted (said in the log). The
+   lowest value restarts whenever the atom count changes (a pour inserts
    grains, with their energy). Needs fix gravity.
 
    Scalar: the largest overlap at the last check; vector: [1] same,
    [2] the largest in the run so far, [3] the mechanical energy (J) and
    [4] its rise above the run's lowest value (J) at the last check (0 without
    energy). Cost: one pass over the neighbor list and one over the group's
-   atoms every N steps, and three MPI_Allreduce.
+   atoms every N steps (two with wall/cell planes), and three MPI_Allreduce.
 ------------------------------------------------------------------------- */
 
 #include "fix_dem_guard.h"
 
+#include "fix_wall_cell.h"
+#include "hertz_mindlin_law.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "fix_rigid.h"
 #include "force.h"
 #include "group.h"
 #include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "pair.h"
+#include "pair_granular.h"
 #include "update.h"
 
 #include <algorithm>
@@ -81,6 +96,8 @@ FixDemGuard::FixDemGuard(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
   worst = worst_run = 0.0;
   emech = erise = emin = 0.0;
   natoms_last = -1;
+  ntypes_kn = 0;
+  walls_uncounted = 0;
 }
 
 int FixDemGuard::setmask()
@@ -111,7 +128,51 @@ void FixDemGuard::setup(int)
   if (!force->pair->list) error->all(FLERR, "Fix dem/guard needs a pair style with a neighbor list");
   worst_run = 0.0;
   natoms_last = -1;
+  if (energy_bound > 0.0) find_energy_terms();
   check();
+}
+
+/* ----------------------------------------------------------------------
+   the elastic energy's terms: the pair's Hertz stiffness per type pair (set
+   up by the pair's init, which runs before this setup) and the walls
+------------------------------------------------------------------------- */
+
+void FixDemGuard::find_energy_terms()
+{
+  pair_kn.clear();
+  ntypes_kn = atom->ntypes + 1;
+  auto *granular = dynamic_cast<PairGranular *>(force->pair);
+  std::string why = granular ? "" : "the pair style is not pair granular";
+  if (granular) {
+    std::vector<double> kn(ntypes_kn * ntypes_kn, 0.0);
+    for (int i = 1; i < ntypes_kn && why.empty(); i++)
+      for (int j = 1; j < ntypes_kn && why.empty(); j++) {
+        auto *m = granular->models_list[granular->types_indices[i][j]];
+        why = HertzMindlinLaw::unsupported(m);
+        if (why.empty()) kn[i * ntypes_kn + j] = HertzMindlinLaw::constants(m, HertzMindlinLaw::PARTICLE, error).kn;
+      }
+    if (why.empty()) pair_kn = kn;
+  }
+  cell_walls.clear();
+  walls_uncounted = 0;
+  for (auto *f : modify->get_fix_by_style("^wall/cell$")) {
+    auto *w = dynamic_cast<FixWallCell *>(f);
+    double unused;
+    if (w && w->elastic_energy(0, unused))
+      cell_walls.push_back(w);
+    else
+      walls_uncounted++;
+  }
+  walls_uncounted += modify->get_fix_by_style("^wall/gran").size();
+  rigids.clear();
+  for (auto *f : modify->get_fix_by_style("^rigid"))
+    // a body counts as a whole when the guard watches all of it
+    if (auto *r = dynamic_cast<FixRigid *>(f))
+      if (igroup == 0 || r->igroup == igroup) rigids.push_back(r);
+  if (comm->me == 0 && (!why.empty() || walls_uncounted))
+    utils::logmesg(lmp, "fix dem/guard {}: the energy check counts no elastic energy of {}{}{}\n", id,
+                   why.empty() ? "" : "the pairs (" + why + ")", !why.empty() && walls_uncounted ? " and " : "",
+                   walls_uncounted ? std::to_string(walls_uncounted) + " wall fix(es) of other styles than wall/cell" : "");
 }
 
 void FixDemGuard::end_of_step()
@@ -134,8 +195,12 @@ void FixDemGuard::check()
   NeighList *list = force->pair->list;
   double **x = atom->x;
   double *radius = atom->radius;
-  int *mask = atom->mask;
-  double mine = 0.0;
+  int *mask = atom->mask, *type = atom->type;
+  const int nlocal = atom->nlocal;
+  // with newton off, a pair of an owned and a ghost atom is on both ranks
+  const double ghost_share = force->newton_pair ? 1.0 : 0.5;
+  const bool elastic = energy_bound > 0.0 && !pair_kn.empty();
+  double mine = 0.0, elastic_pairs = 0.0;
   int wi = -1, wj = -1;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
@@ -147,7 +212,12 @@ void FixDemGuard::check()
       const double rsum = radius[i] + radius[j];
       const double d2 = dx * dx + dy * dy + dz * dz;
       if (d2 >= rsum * rsum) continue;
-      const double ov = (rsum - sqrt(d2)) / std::min(radius[i], radius[j]);
+      const double delta = rsum - sqrt(d2);
+      const double ov = delta / std::min(radius[i], radius[j]);
+      if (elastic)
+        elastic_pairs += (j < nlocal ? 1.0 : ghost_share) *
+            HertzMindlinLaw::elastic_energy(pair_kn[type[i] * ntypes_kn + type[j]], delta,
+                                            radius[i] * radius[j] / rsum);
       if (ov > mine) {
         mine = ov;
         wi = i;
@@ -158,18 +228,27 @@ void FixDemGuard::check()
   MPI_Allreduce(&mine, &worst, 1, MPI_DOUBLE, MPI_MAX, world);
   worst_run = std::max(worst_run, worst);
   if (worst > bound) overlap_error(mine, wi, wj);
-  if (energy_bound > 0.0) check_energy();
+  if (energy_bound > 0.0) check_energy(elastic_pairs);
 }
 
-void FixDemGuard::check_energy()
+void FixDemGuard::check_energy(double elastic_pairs)
 {
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
   double *radius = atom->radius, *rmass = atom->rmass;
   int *mask = atom->mask;
   double local[3] = {0.0, 0.0, 0.0}, rmax = 0.0;    // energy, mass; largest radius
   const double mvv2e = force->mvv2e;
+  // atoms of a rigid body count through the body, below
+  std::vector<int> in_body(atom->nlocal, 0);
+  for (auto *r : rigids) {
+    int dim;
+    auto *body = static_cast<int *>(r->extract("body", dim));
+    if (body)
+      for (int i = 0; i < atom->nlocal; i++)
+        if (body[i] >= 0) in_body[i] = 1;
+  }
   for (int i = 0; i < atom->nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
+    if (!(mask[i] & groupbit) || in_body[i]) continue;
     // kinetic energy through mvv2e (the unit style's mass velocity^2 to energy);
     // fix gravity's force m g is in force units, so m g . x is an energy already
     const double m = rmass[i], inertia = 0.4 * m * radius[i] * radius[i];
@@ -179,6 +258,25 @@ void FixDemGuard::check_energy()
         m * (gvec[0] * x[i][0] + gvec[1] * x[i][1] + gvec[2] * x[i][2]);
     local[1] += m;
     rmax = std::max(rmax, radius[i]);
+  }
+  // the bodies (each rank knows them all: counted once, by rank 0)
+  if (comm->me == 0)
+    for (auto *r : rigids) {
+      int dim;
+      auto *masstotal = static_cast<double *>(r->extract("masstotal", dim));
+      if (!masstotal) continue;
+      local[0] += mvv2e * (r->extract_ke() + r->extract_erotational());
+      for (int b = 0; b < r->size_array_rows; b++) {
+        local[0] -= masstotal[b] * (gvec[0] * r->compute_array(b, 0) + gvec[1] * r->compute_array(b, 1) +
+                                    gvec[2] * r->compute_array(b, 2));
+        local[1] += masstotal[b];
+      }
+    }
+  local[0] += elastic_pairs;
+  for (auto *w : cell_walls) {
+    double walls = 0.0;
+    w->elastic_energy(groupbit, walls);
+    local[0] += walls;
   }
   double all[3];
   MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_SUM, world);
@@ -194,7 +292,7 @@ void FixDemGuard::check_energy()
   const double allowed = energy_bound * all[1] * g * all[2];
   if (erise > allowed)
     error->all(FLERR,
-               "Fix dem/guard: the mechanical energy (kinetic + gravitational) of group {} rose by "
+               "Fix dem/guard: the mechanical energy (kinetic + gravitational + elastic) of group {} rose by "
                "{:.4g} above its lowest value in this run ({:.6g}; energy units) by step {}, past "
                "the bound {:.4g} (energy {}: lifting the group's mass {:.4g} by {} x its largest "
                "radius {:.4g}). Unless something other than gravity drives the grains, the "

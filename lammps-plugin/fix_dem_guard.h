@@ -16,6 +16,8 @@
 
 #include "fix.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class FixDemGuard : public Fix {
@@ -36,8 +38,19 @@ class FixDemGuard : public Fix {
   double gvec[3];         // gravitational acceleration, all fix gravity
   double emech, emin, erise;    // energy at the last check, lowest in the run, rise (J)
   bigint natoms_last;     // atom count when emin was set
+  // elastic energy: Hertz stiffness kn per type pair (row major, ntypes+1
+  // wide; empty: the pair style's model is not the law), the walls that
+  // report theirs, and how many walls do not
+  std::vector<double> pair_kn;
+  int ntypes_kn;
+  std::vector<class FixWallCell *> cell_walls;
+  int walls_uncounted;
+  // rigid bodies (fix rigid and its kind): their energy is the body's, not
+  // their atoms' (which carry the shell's inertia, not the body's)
+  std::vector<class FixRigid *> rigids;
+  void find_energy_terms();
   void check();
-  void check_energy();
+  void check_energy(double elastic_pairs);
   void overlap_error(double, int, int);
 };
 

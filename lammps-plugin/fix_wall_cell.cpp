@@ -83,7 +83,7 @@ static int plane_keyword(const char *s)
 
 FixWallCell::FixWallCell(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), model(nullptr), history(nullptr), touching(nullptr),
-    fix_rigid(nullptr), mass_rigid(nullptr), nmax(0), fast(0), force_generic(0), law{0.0, 0.0, 0.0, 0.0}
+    fix_rigid(nullptr), mass_rigid(nullptr), nmax(0), fast(0), force_generic(0), law{0.0, 0.0, 0.0, 0.0}, is_law(0)
 {
   if (narg < 5) utils::missing_cmd_args(FLERR, "fix wall/cell", error);
   if (!atom->omega_flag) error->all(FLERR, "Fix wall/cell requires atom attribute omega");
@@ -271,12 +271,15 @@ void FixWallCell::init()
 void FixWallCell::choose_path()
 {
   fast = 0;
+  const std::string not_law = HertzMindlinLaw::unsupported(model);
+  is_law = not_law.empty() ? 1 : 0;
+  if (is_law) law = HertzMindlinLaw::constants(model, HertzMindlinLaw::WALL, error);
   // why the fast path is not taken ("" if it is): said in the log
   std::string fast_refusal;
   if (force_generic)
     fast_refusal = "HELESHAW_WALL_GENERIC was set when the fix was defined";
   else
-    fast_refusal = HertzMindlinLaw::unsupported(model);
+    fast_refusal = not_law;
   if (fast_refusal.empty() &&
       (model->beyond_contact || size_history != 3 || model->tangential_model->history_index != 0))
     fast_refusal = "unexpected history layout";
@@ -285,8 +288,31 @@ void FixWallCell::choose_path()
     return;
   }
 
-  law = HertzMindlinLaw::constants(model, HertzMindlinLaw::WALL, error);
   fast = 1;
+}
+
+/* ----------------------------------------------------------------------
+   elastic energy of the wall contacts of this rank's atoms in a group:
+   for fix dem/guard's energy check, which would otherwise read the energy a
+   heavy body's impact stores in the contacts beneath it, and gives back, as
+   energy created. Sleeping atoms count: their overlaps hold energy too.
+------------------------------------------------------------------------- */
+
+bool FixWallCell::elastic_energy(int bits, double &energy) const
+{
+  energy = 0.0;
+  if (!is_law) return false;
+  double **x = atom->x;
+  double *radius = atom->radius;
+  int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & bits) || !(mask[i] & groupbit)) continue;
+    for (int p = 0; p < nplanes; p++) {
+      const double delta = radius[i] - std::fabs(x[i][pdim[p]] - ppos[p]);
+      if (delta > 0.0) energy += HertzMindlinLaw::elastic_energy(law.kn, delta, radius[i]);
+    }
+  }
+  return true;
 }
 
 /* ----------------------------------------------------------------------

@@ -59,6 +59,9 @@ class FixWallCell : public Fix {
   double plane_position(int dim, int side) const;
   // scale_history: multiply the tangential history of every wall contact by s; the contacts scaled
   bigint scale_tangential_history(double s);
+  // fix dem/guard: the elastic normal energy of this rank's atoms of a group
+  // in contact with the planes; false if the walls' model is not the law
+  bool elastic_energy(int groupbit, double &energy) const;
 
  private:
   Granular_NS::GranularModel *model;
@@ -83,7 +86,8 @@ class FixWallCell : public Fix {
   // mindlin xt = 1, nothing else) inlined; see post_force_fast()
   int fast;                  // 1: post_force() runs post_force_fast()
   int force_generic;         // HELESHAW_WALL_GENERIC set when the fix was defined
-  HertzMindlinLaw::Constants law;    // the fast path's constants for a wall contact
+  HertzMindlinLaw::Constants law;    // the law's constants for a wall contact (if is_law)
+  int is_law;                        // the model is HertzMindlinLaw (either path)
   int sleepbit;    // atoms of fix sleep's sleeping group (0: no fix sleep)
   void choose_path();
   void post_force_fast();

@@ -52,6 +52,13 @@ class HertzMindlinLaw {
   // stiffness mixes differently); error: where a probe that disagrees stops
   static Constants constants(Granular_NS::GranularModel *m, Partner partner, Error *error);
 
+  // the elastic energy a contact of overlap delta stores: the work of the
+  // Hertz force kn sqrt(delta Reff) delta from 0 to delta, (2/5) Fn delta
+  static inline double elastic_energy(double kn, double delta, double Reff)
+  {
+    return 0.4 * kn * sqrt(delta * Reff) * delta * delta;
+  }
+
   // the frame-update threshold of gran_sub_mod_tangential.cpp
   static constexpr double EPSILON = 1e-10;
 

@@ -96,11 +96,52 @@ TEST_F(EnergyGuardTest, StopsWhenEnergyIsCreated)
   const double weight = 4.0 / 3.0 * M_PI * 1e-9 * 14 * 9.81;
   auto msg = error_of(lmp, {"fix push all addforce 0 0 " + num(2 * weight),
                             "fix guard all dem/guard 100 overlap 0.9 energy 1", "run 100000"});
-  EXPECT_NE(msg.find("mechanical energy (kinetic + gravitational) of group all rose by"), std::string::npos)
+  EXPECT_NE(msg.find("mechanical energy (kinetic + gravitational + elastic) of group all rose by"), std::string::npos)
       << msg;
   EXPECT_NE(msg.find("lower the timestep"), std::string::npos) << msg;
   // m g r for the two grains: 2 x 5.86e-8 kg x 9.81 x 1e-3 m = 1.15e-9 J
   EXPECT_NE(msg.find("past the bound 1.151e-09 (energy 1"), std::string::npos) << msg;
+}
+
+// The elastic energy of a Hertz contact, (2/5) Fn delta = (8/15) E* sqrt(Reff)
+// delta^(5/2), E* = E / (2 (1 - nu^2)) for like grains: two 1 mm grains at rest
+// overlapping 0.6 mm, 5 mm above the floor of the gravity's potential.
+TEST_F(GuardTest, CountsTheElasticEnergyOfAContact)
+{
+  pair_of_spheres();
+  cmds({"fix gravity all gravity 9.81 vector 0 0 -1", "fix guard all dem/guard 10 overlap 0.9 energy 1",
+        "run 0"});
+  const double m = 4.0 / 3.0 * M_PI * 1e-9 * 14;
+  const double estar = 5e6 / (2 * (1 - 0.2857 * 0.2857)), delta = 0.6e-3, reff = 0.5e-3;
+  const double elastic = 8.0 / 15.0 * estar * std::sqrt(reff) * std::pow(delta, 2.5);
+  // round-off of a sum of three terms of 1e-7 J
+  EXPECT_NEAR(evaluate("f_guard[3]"), 2 * m * 9.81 * 0.005 + elastic, 1e-12 * elastic);
+}
+
+// Two grains meeting head on with an undamped contact (e = 1): at the deepest
+// compression their kinetic energy is all stored in the contact, and the
+// guard's energy, kinetic + gravitational + elastic, stays what it was.
+TEST_F(GuardTest, AnUndampedCollisionKeepsTheEnergy)
+{
+  two_grains("0.01 0 0.01 0 0.01", "0.004 0.005 0.005", "0.0062 0.005 0.005");
+  cmds({"pair_coeff * * hertz/material 5e6 1.0 0.2857 tangential mindlin NULL 1.0 0.5 damping coeff_restitution",
+        "velocity all set 0 0 0 units box", "group left id 1", "group right id 2",
+        "velocity left set 0.5 0 0 units box", "velocity right set -0.5 0 0 units box",
+        "fix gravity all gravity 9.81 vector 0 0 -1", "compute ke all ke", "timestep 1e-8",
+        "fix guard all dem/guard 1 overlap 0.99 energy 1", "thermo_style custom step c_ke f_guard[3]", "run 0"});
+  const double e0 = evaluate("f_guard[3]"), ke0 = evaluate("c_ke");
+  // the 0.2 mm gap closes in 2e-4 s, the contact lasts about 5e-5 s: 3e-4 s
+  // in steps of 1e-6 s, each 100 of 1e-8 s
+  double ke_min = ke0, drift = 0.0;
+  for (int k = 0; k < 300; k++) {
+    cmd("run 100 pre no post no");
+    ke_min = std::min(ke_min, evaluate("c_ke"));
+    drift = std::max(drift, std::fabs(evaluate("f_guard[3]") - e0));
+  }
+  EXPECT_LT(ke_min, 0.05 * ke0);    // the contact held nearly all of it at once
+  // velocity Verlet at 1/5000 of the contact time: its error is far below 1e-4
+  EXPECT_LT(drift, 1e-4 * ke0);
+  EXPECT_GT(evaluate("c_ke"), 0.99 * ke0);    // and gave it back
 }
 
 // The energy in a unit style whose kinetic energy needs its conversion factor

@@ -99,6 +99,18 @@ TEST_F(BodyTest, SideTouchesTheWallAndEndsFitTheGap)
   EXPECT_NEAR(yhi, CY + H / 2, 1e-12);
 }
 
+// fix dem/guard's energy counts the body as fix rigid moves it: rotation with
+// the solid cylinder's inertia (the shell's atoms alone carry about twice it),
+// L^2 / (2 I), and its weight at its centre of mass.
+TEST_F(BodyTest, GuardCountsTheBodyWithItsOwnInertia)
+{
+  build(0.0, 1.0e-4);
+  cmds({"fix gravity all gravity 9.81 vector 0 0 -1", "fix guard all dem/guard 1 overlap 0.9 energy 1", "run 0"});
+  const double rotation = 1.0e-4 * 1.0e-4 / (2 * IAX);
+  // the weight term, 0.25 J, is exact to round-off (1e-16 relative)
+  EXPECT_NEAR(evaluate("f_guard[3]") - M * 9.81 * CZ, rotation, 1e-9 * rotation);
+}
+
 // Gravity acts on the atoms (their masses add up to M) and fix rigid divides
 // by its own M: a mismatch shows as a wrong acceleration (3e-4 g seen in a prototype).
 TEST_F(BodyTest, FallsWithGravity)
