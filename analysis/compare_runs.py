@@ -1,10 +1,9 @@
-#!/usr/bin/env python3
 """Two releases of the same bed side by side: a run against its reference.
 
-usage: compare_runs.py RUN_TRAJECTORY REFERENCE_TRAJECTORY [--samples FILE --names RUN REF]
+usage: python -m analysis.compare_runs RUN_TRAJECTORY REFERENCE_TRAJECTORY [--samples FILE --names RUN REF]
 
 Prints, over the time both cover: the NRMSE of the run's z(t) and x(t) against
-the reference's (the paper's measure, analysis/published.nrmse: RMSE over the
+the reference's (the paper's measure, analysis.published.nrmse: RMSE over the
 common range divided by the reference curve's largest value), the difference
 of the depth and of the largest lateral displacement at the common end time,
 and how each run ended (claims.record_of). With --samples (lines "unix_time
@@ -16,9 +15,7 @@ import sys
 
 import numpy as np
 
-import claims
-import published
-import readers
+from analysis import claims, published, readers
 
 
 def compare(run, ref):

@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """Error against run time: the fidelity ladder's log-log plot.
 
-usage: error_vs_cost.py TABLE.csv [-o FIGURE]
+usage: python -m analysis.error_vs_cost TABLE.csv [-o FIGURE]
 
 TABLE.csv (written by the fidelity study, one row per setting):
     setting,wall_s,nrmse_z,nrmse_x,scatter_z,scatter_x

@@ -1,15 +1,14 @@
-#!/usr/bin/env python3
 """The fidelity ladder's report: error of each setting against the reference, and its cost.
 
 usage:
-  fidelity_report.py LADDER.toml DIR [-o OUTDIR] [--collect DEST]
+  python -m analysis.fidelity_report LADDER.toml DIR [-o OUT] [--collect DEST]
 
-DIR holds the ladder's outputs (sweeps/fidelity.py run: DIR/beds/NAME,
+DIR holds the ladder's outputs (python -m sweeps.fidelity run: DIR/beds/NAME,
 DIR/runs/NAME), or the raw data committed from them (--collect: trajectory,
 summaries and bed parameters of every job, nothing else), so the report can be
 regenerated without rerunning anything.
 
-For every run: the normalised RMSE (the paper's measure, analysis/published.py:
+For every run: the normalised RMSE (the paper's measure, analysis.published.nrmse:
 RMSE over the common time range divided by the largest |value| of the curve
 it is compared with) of penetration z(t) and horizontal displacement x(t) against the run
 named by its `against` (default: the reference), over the time both cover;
@@ -40,35 +39,30 @@ The target (issue 5): for the reference and each of `other_references`, the
 settings within 0.03 of it on both curves, with how many times less CPU time
 they cost, and whether one does so at 20x or more.
 
-Writes OUTDIR/fidelity.csv (analysis/error_vs_cost.py's columns),
-OUTDIR/fidelity.md (the table), OUTDIR/fidelity.png (error against cost,
-log-log), the same against each of `other_references` that ran as long as
-the reference (OUTDIR/fidelity_vs_NAME.csv and .png; full-length runs only)
-OUTDIR/fidelity_curves.png (the curves) and OUTDIR/fidelity_rolloff.png (when
+Writes, to OUT (default DIR), fidelity.csv (analysis.error_vs_cost's columns),
+fidelity.md (the table), fidelity.png (error against cost, log-log), the same
+against each of `other_references` that ran as long as the reference
+(fidelity_vs_NAME.csv and .png; full-length runs only),
+fidelity_curves.png (the curves) and fidelity_rolloff.png (when
 each run's x passes 20 % of the reference's, against its E, with the least-squares
 line; fidelity.md states its slope and what a delay costs in x: the NRMSE of
 the yardstick's own x(t) delayed, per ms).
 """
 import argparse
-import re
 import os
+import re
 import shutil
 import sys
-import tomllib
+from dataclasses import dataclass, field
+from typing import NamedTuple
 
+import matplotlib
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-import averaging  # noqa: E402
-import error_vs_cost  # noqa: E402
-import readers  # noqa: E402
-from published import nrmse  # noqa: E402
-# the ladder's definition is the driver's (sweeps/fidelity.py): its checks too
-sys.path.insert(0, os.path.join(os.path.dirname(HERE), "sweeps"))
-from fidelity import ensembles, other_references  # noqa: E402
-
-import matplotlib  # noqa: E402
+from analysis import averaging, error_vs_cost, readers
+from analysis.published import nrmse
+# the ladder's definition is the driver's (sweeps.fidelity): its checks too
+from sweeps.fidelity import DefinitionError, ensembles, load, other_references
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -86,13 +80,64 @@ KEEP = re.compile(r"^(LAMMPS \(|Loop time|.*% CPU use|Total wall time|timestep r
                   r"intruder|BED|RELEASE)")
 
 
+@dataclass
+class Curves:
+    """One release's penetration z(t), horizontal displacement x(t) and header."""
+    t: np.ndarray
+    z: np.ndarray
+    x: np.ndarray
+    meta: dict = field(default_factory=dict)
+
+    def column(self, k):
+        return self.z if k == "z" else self.x
+
+
+class Errors(NamedTuple):
+    """NRMSE of z(t) and of x(t)."""
+    z: float
+    x: float
+
+
+NO_ERRORS = Errors(float("nan"), float("nan"))
+
+
+class Cost(NamedTuple):
+    """CPU seconds of a run's release (relaxation included) and of its bed's pour."""
+    release: float
+    pour: float
+
+    @property
+    def total(self):
+        return self.release + self.pour
+
+
+@dataclass
+class Row:
+    """A run's line of the table."""
+    run: str
+    setting: str
+    axis: str
+    against: str
+    E: object
+    dt: object
+    t_end: float
+    cost: Cost
+    speedup: float
+    error: Errors
+    vs_preset: Errors
+    vs_others: list
+
+
+class Fit(NamedTuple):
+    """A setting within the target of a yardstick."""
+    speedup: float
+    run: str
+    error: Errors
+
+
 def curves(run_dir):
     tr = readers.read_trajectory(os.path.join(run_dir, "trajectory.dat"))
-    return tr["time"], tr["penetration"], tr["horizontal"], tr.meta
-
-
-def walltime(path):
-    return float(readers.read_summary(path)["walltime"])
+    return Curves(tr["time"], tr["penetration"], tr["horizontal"], tr.meta)
 
 
 def job_logs(job_dir, name):
@@ -106,27 +151,13 @@ def job_logs(job_dir, name):
 
 
 def cpu_seconds(job_dir):
-    """CPU seconds of every run loop in the job's log (loop time x CPU use x
-    ranks), and in the logs of its runs cut off before a resume: what the job
-    costs on a free core, whatever else the machine ran."""
+    """CPU seconds of every run loop in the job's log (readers.read_cpu_seconds),
+    and in the logs of its runs cut off before a resume: what the job costs on
+    a free core, whatever else the machine ran."""
     for name in LOGS:
         paths = job_logs(job_dir, name)
-        if not paths:
-            continue
-        total = 0.0
-        for path in paths:
-            loop = None
-            with open(path, errors="replace") as f:
-                for line in f:
-                    m = re.match(r"Loop time of ([0-9.eE+-]+) on (\d+) procs", line)
-                    if m:
-                        loop = float(m.group(1)) * int(m.group(2))
-                        continue
-                    m = re.match(r"\s*([0-9.]+)% CPU use", line)
-                    if m and loop is not None:
-                        total += loop * float(m.group(1)) / 100.0
-                        loop = None
-        return total
+        if paths:
+            return sum(readers.read_cpu_seconds(p) for p in paths)
     raise ValueError(f"{job_dir}: no log")
 
 
@@ -135,46 +166,56 @@ def compare(run, ref):
     over the largest |value| of the whole ref curve (a run shorter than its
     reference, e.g. 0.05 s of an 0.15 s one, is measured on the scale of the
     whole motion, not of its first, nearly still, part)."""
-    t, z, x, _ = run
-    tr, zr, xr, _ = ref
-    return [nrmse(t, z, tr, zr), nrmse(t, x, tr, xr)]
+    return Errors(nrmse(run.t, run.z, ref.t, ref.z), nrmse(run.t, run.x, ref.t, ref.x))
+
+
+class Means(NamedTuple):
+    """Mean curves on a common grid and the standard error of the mean at each time."""
+    t: np.ndarray
+    z: np.ndarray
+    x: np.ndarray
+    se_z: np.ndarray
+    se_x: np.ndarray
+    n: int
+
+    def mean(self, k):
+        return self.z if k == "z" else self.x
+
+    def se(self, k):
+        return self.se_z if k == "z" else self.se_x
+
+
+def means(group):
+    """The curves' seed averages (analysis.averaging) on 400 times from 0 to
+    the shortest one's end."""
+    grid = np.linspace(0.0, min(c.t[-1] for c in group), 400)
+    az = averaging.seed_average([(c.t, c.z) for c in group], grid=grid)
+    ax = averaging.seed_average([(c.t, c.x) for c in group], grid=grid)
+    return Means(grid, az["mean"], ax["mean"], az["sem"], ax["sem"], az["n"])
 
 
 def scatter(group):
     """RMS over time of the across-seed sample std, over the max |mean|; z and x."""
-    hi = min(c[0][-1] for c in group)
-    grid = np.linspace(0.0, hi, 400)
-    out = []
-    for k in (1, 2):
-        ys = np.array([np.interp(grid, c[0], c[k]) for c in group])
-        sd = ys.std(axis=0, ddof=1)
-        out.append(float(np.sqrt(np.mean(sd ** 2)) / np.max(np.abs(ys.mean(axis=0)))))
-    return out
+    m = means(group)
+    sd = {k: m.se(k) * np.sqrt(m.n) for k in "zx"}
+    return Errors(*(float(np.sqrt(np.mean(sd[k] ** 2)) / np.max(np.abs(m.mean(k)))) for k in "zx"))
 
 
 def stop_reason(job_dir):
     for name in ("log.release", "log.release.excerpt"):
         try:
-            with open(os.path.join(job_dir, name), errors="replace") as f:
-                errs = [line.strip() for line in f if line.startswith("ERROR")]
-            if errs:
-                return errs[-1].split(" (/")[0].replace("ERROR: ", "")[:100] + " ..."
+            err = readers.last_error(os.path.join(job_dir, name))
         except OSError:
-            pass
+            continue
+        if err:
+            return err.split(" (/")[0].replace("ERROR: ", "")[:100] + " ..."
     return "no error line"
 
 
 def ensemble_means(members, done):
-    """Mean curves of the runs on a common time grid (up to the shortest), the
-    standard error of the mean at each time, z and x: (grid, [mean_z, mean_x], [se_z, se_x])."""
-    hi = min(done[m][0][-1] for m in members)
-    grid = np.linspace(0.0, hi, 400)
-    means, ses = [], []
-    for k in (1, 2):
-        ys = np.array([np.interp(grid, done[m][0], done[m][k]) for m in members])
-        means.append(ys.mean(axis=0))
-        ses.append(ys.std(axis=0, ddof=1) / np.sqrt(len(members)))
-    return grid, means, ses
+    """Mean curves of the runs on a common time grid (up to the shortest) and
+    the standard error of the mean at each time (Means)."""
+    return means([done[m] for m in members])
 
 
 def passing_time(t, x, level):
@@ -193,8 +234,8 @@ def roll_level(ens, done, stopped=()):
     reference ensemble's mean (of the reference run without ensembles)."""
     members = [m for m in ens.get("reference", []) if m in done and m not in stopped]
     if len(members) >= 2:
-        return ROLL_LEVEL * float(np.max(ensemble_means(members, done)[1][1]))
-    return ROLL_LEVEL * float(np.max(done["reference"][2]))
+        return ROLL_LEVEL * float(np.max(ensemble_means(members, done).x))
+    return ROLL_LEVEL * float(np.max(done["reference"].x))
 
 
 def bed_seed(meta):
@@ -210,12 +251,13 @@ def rolloff_plot(runs, done, stopped, level, path):
     bed-to-bed and round-off scatter. Returns ({run: ms}, the line's fit)."""
     times = {}
     fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
-    seeds, labelled = sorted({bed_seed(done[n][3]) for n in done}), set()
-    for n, (t, _, x, meta) in done.items():
-        if n in stopped or t[-1] < done["reference"][0][-1] - 0.005 or \
+    seeds, labelled = sorted({bed_seed(done[n].meta) for n in done}), set()
+    for n, c in done.items():
+        meta = c.meta
+        if n in stopped or c.t[-1] < done["reference"].t[-1] - 0.005 or \
                 runs[n]["axis"] not in ("reference", "E", "bed", "safety", "scatter", "check", "roundoff"):
             continue
-        ms = passing_time(t, x, level) * 1e3
+        ms = passing_time(c.t, c.x, level) * 1e3
         if not np.isfinite(ms):
             continue
         times[n] = ms
@@ -224,12 +266,12 @@ def rolloff_plot(runs, done, stopped, level, path):
                 ms=8 if n in ("reference", "paperbed") else 5,
                 label=None if seed in labelled else f"bed seed {seed}")
         labelled.add(seed)
-    fit = rolloff_trend(done, times)
+    fit = rolloff_trend(stiffness(done), times)
     if fit:
-        e = np.array([float(done[n][3]["E"]) for n in times])
+        e = np.array([float(done[n].meta["E"]) for n in times])
         g = np.geomspace(e.min(), e.max(), 20)
-        ax.plot(g, fit[0] * np.log10(g) + fit[2], "k--", lw=1,
-                label=f"{fit[0]:.1f} +- {fit[1]:.1f} ms per decade of E")
+        ax.plot(g, fit.slope * np.log10(g) + fit.intercept, "k--", lw=1,
+                label=f"{fit.slope:.1f} +- {fit.slope_se:.1f} ms per decade of E")
     ax.set_xscale("log")
     ax.set_xlabel("E of the release (Pa)")
     ax.set_ylabel(f"roll-off: x passes {level * 1e3:.1f} mm (ms)")
@@ -239,17 +281,29 @@ def rolloff_plot(runs, done, stopped, level, path):
     return times, fit
 
 
-def rolloff_trend(done, times):
-    """Least-squares line of roll-off time (ms) against log10 E over the timed
-    runs: (slope, its standard error, intercept), or None with fewer than three
-    runs or stiffnesses."""
-    e = np.array([float(done[n][3].get("E", np.nan)) for n in times])
+def stiffness(done):
+    """E of each run's release, from its trajectory's header (nan if none)."""
+    return {n: float(c.meta.get("E", np.nan)) for n, c in done.items()}
+
+
+class Trend(NamedTuple):
+    """Least-squares line of roll-off time (ms) against log10 E."""
+    slope: float
+    slope_se: float
+    intercept: float
+
+
+def rolloff_trend(E, times):
+    """Least-squares line of roll-off time (ms) against log10 E (E: run -> its
+    E) over the timed runs (Trend), or None with fewer than three runs or
+    stiffnesses."""
+    e = np.array([E.get(n, np.nan) for n in times])
     ms = np.array(list(times.values()))
     ok = np.isfinite(e) & (e > 0)
     if ok.sum() < 3 or len(set(e[ok])) < 2:
         return None
     (a, b), cov = np.polyfit(np.log10(e[ok]), ms[ok], 1, cov=True)
-    return float(a), float(np.sqrt(cov[0, 0])), float(b)
+    return Trend(float(a), float(np.sqrt(cov[0, 0])), float(b))
 
 
 def shift_cost(t, x, ms=3.0):
@@ -273,7 +327,7 @@ def ensemble_table(ens, done, cost, stopped=()):
     have = {n: [m for m in ms if m in done and m not in stopped] for n, ms in ens.items()}
     if len(have["reference"]) < 2:
         return ""
-    g0, m0, s0 = ensemble_means(have["reference"], done)
+    m0 = ensemble_means(have["reference"], done)
     out = ["\nMeans over beds (`ensembles`): each setting's mean curves against the reference "
            f"setting's ({', '.join(have['reference'])}), NRMSE of the means +- the standard error "
            "of their difference; x passes "
@@ -281,38 +335,39 @@ def ensemble_table(ens, done, cost, stopped=()):
            "runs), and how much later than in the reference runs.\n\n"
            "| ensemble | runs | CPU s per run | reference / it | NRMSE z | NRMSE x | roll-off (ms) | later (ms) |\n"
            "| --- | --- | --- | --- | --- | --- | --- | --- |\n"]
-    c0 = np.mean([sum(cost[m]) for m in have["reference"]])
+    c0 = np.mean([cost[m].total for m in have["reference"]])
     level = roll_level(ens, done, stopped)
 
     def roll(ms):
-        ts = np.array([passing_time(done[m][0], done[m][2], level) for m in ms]) * 1e3
+        """When x passes level: mean over the runs and its standard error (ms)."""
+        ts = np.array([passing_time(done[m].t, done[m].x, level) for m in ms]) * 1e3
         return ts.mean(), ts.std(ddof=1) / np.sqrt(len(ts))
-    r0 = roll(have["reference"])
-    fits = []
+    r0_mean, r0_se = roll(have["reference"])
+    fits = []    # (ensemble, speedup) within the target
     for n, ms in have.items():
         if len(ms) < 2:
             continue
-        g, m, se = ensemble_means(ms, done)
-        c = np.mean([sum(cost[x]) for x in ms])
+        m = ensemble_means(ms, done)
+        c = np.mean([cost[x].total for x in ms])
         cols, errs = [], []
-        for k in range(2):
+        for k in "zx":
             if n == "reference":    # its own mean's standard error
-                cols.append(f"- (+- {np.sqrt(np.mean(s0[k] ** 2)) / np.max(np.abs(m0[k])):.4f})")
+                cols.append(f"- (+- {np.sqrt(np.mean(m0.se(k) ** 2)) / np.max(np.abs(m0.mean(k))):.4f})")
                 continue
-            e = nrmse(g, m[k], g0, m0[k])
+            e = nrmse(m.t, m.mean(k), m0.t, m0.mean(k))
             errs.append(e)
-            both = np.sqrt(np.interp(g0, g, se[k]) ** 2 + s0[k] ** 2)
-            cols.append(f"{e:.4f} +- {np.sqrt(np.mean(both ** 2)) / np.max(np.abs(m0[k])):.4f}")
-        r = roll(ms)
-        later = "-" if n == "reference" else f"{r[0] - r0[0]:.1f} +- {np.hypot(r[1], r0[1]):.1f}"
+            both = np.sqrt(np.interp(m0.t, m.t, m.se(k)) ** 2 + m0.se(k) ** 2)
+            cols.append(f"{e:.4f} +- {np.sqrt(np.mean(both ** 2)) / np.max(np.abs(m0.mean(k))):.4f}")
+        r_mean, r_se = roll(ms)
+        later = "-" if n == "reference" else f"{r_mean - r0_mean:.1f} +- {np.hypot(r_se, r0_se):.1f}"
         out.append(f"| {n} | {', '.join(ms)} | {c:.0f} | {c0 / c:.1f} | {cols[0]} | {cols[1]} | "
-                   f"{r[0]:.1f} +- {r[1]:.1f} | {later} |\n")
+                   f"{r_mean:.1f} +- {r_se:.1f} | {later} |\n")
         if errs and max(errs) <= TARGET_NRMSE:
             fits.append((n, c0 / c))
-    met = any(r >= TARGET_SPEEDUP for _, r in fits)
+    met = any(speedup >= TARGET_SPEEDUP for _, speedup in fits)
     out.append(f"\nTarget on the means (within {TARGET_NRMSE} of the reference's on both curves at "
                f"{TARGET_SPEEDUP:g}x less CPU time per run): {'met' if met else 'not met'}; within {TARGET_NRMSE}: "
-               f"{', '.join(f'`{n}` {r:.1f}x' for n, r in fits) or 'none'}.\n")
+               f"{', '.join(f'`{n}` {speedup:.1f}x' for n, speedup in fits) or 'none'}.\n")
     return "".join(out)
 
 
@@ -320,7 +375,7 @@ def candidates(runs, done, stopped, y):
     """The settings measured against yardstick y: run as long as it, not
     stopped, not a repeat on another bed (axes scatter and check), not y."""
     return [n for n in done if n != y and n not in stopped and runs[n]["axis"] not in ("scatter", "check")
-            and done[n][0][-1] >= done[y][0][-1] - 0.005]
+            and done[n].t[-1] >= done[y].t[-1] - 0.005]
 
 
 def target(runs, done, cost, stopped, yardsticks):
@@ -329,15 +384,15 @@ def target(runs, done, cost, stopped, yardsticks):
     they take; markdown (candidates: `candidates`)."""
     out = [f"\nTarget: within {TARGET_NRMSE} on both curves at {TARGET_SPEEDUP:g}x less CPU time (pour and release).\n"]
     for y in yardsticks:
-        ycost = sum(cost[y])
+        ycost = cost[y].total
         fits = []
         for n in candidates(runs, done, stopped, y):
-            ez, ex = compare(done[n], done[y])
-            if ez <= TARGET_NRMSE and ex <= TARGET_NRMSE:
-                fits.append((ycost / sum(cost[n]), n, ez, ex))
-        fits.sort(reverse=True)
-        met = [f for f in fits if f[0] >= TARGET_SPEEDUP]
-        within = ", ".join(f"`{n}` {r:.1f}x (z {ez:.4f}, x {ex:.4f})" for r, n, ez, ex in fits) or "none"
+            e = compare(done[n], done[y])
+            if e.z <= TARGET_NRMSE and e.x <= TARGET_NRMSE:
+                fits.append(Fit(ycost / cost[n].total, n, e))
+        fits.sort(key=lambda f: (f.speedup, f.run), reverse=True)
+        met = [f for f in fits if f.speedup >= TARGET_SPEEDUP]
+        within = ", ".join(f"`{f.run}` {f.speedup:.1f}x (z {f.error.z:.4f}, x {f.error.x:.4f})" for f in fits) or "none"
         out.append(f"- against `{y}` ({ycost:.0f} CPU s): {'met' if met else 'not met'}; within {TARGET_NRMSE}: {within}\n")
     return "".join(out)
 
@@ -383,35 +438,34 @@ def report(d, src, outdir):
             print(f"fidelity_report: run {n}: no valid trajectory in {p}, left out", file=sys.stderr)
     if "reference" not in done:
         raise ValueError(f"no reference run in {src}/runs")
-    cost = {}    # CPU seconds: release (relaxation included), pour of its bed
-    for n in done:
-        bed = runs[n]["bed"]
-        cost[n] = (cpu_seconds(where[n]), cpu_seconds(os.path.join(src, "beds", bed)))
+    cost = {n: Cost(release=cpu_seconds(where[n]), pour=cpu_seconds(os.path.join(src, "beds", runs[n]["bed"])))
+            for n in done}
     group = [done[n] for n in done if n == "preset" or runs[n]["axis"] == "scatter"]
-    sc = scatter(group) if len(group) >= 2 else [float("nan")] * 2
+    sc = scatter(group) if len(group) >= 2 else NO_ERRORS
     # other references (the ladder's `other_references`): every run against each too
     others = other_references(d)
     rows, table = [], []
-    ref_total = sum(cost["reference"])
+    ref_total = cost["reference"].total
     for n in done:
         against = runs[n].get("against", "reference")
         if n == "reference" or against not in done:
-            e = [0.0, 0.0] if n == "reference" else [float("nan")] * 2
+            e = Errors(0.0, 0.0) if n == "reference" else NO_ERRORS
         else:
             e = compare(done[n], done[against])
-        meta = done[n][3]
-        total = sum(cost[n])
-        rows.append({"setting": n, "wall_s": total, "nrmse_z": e[0], "nrmse_x": e[1],
-                     "scatter_z": sc[0], "scatter_x": sc[1]})
+        meta = done[n].meta
+        total = cost[n].total
+        rows.append({"setting": n, "wall_s": total, "nrmse_z": e.z, "nrmse_x": e.x,
+                     "scatter_z": sc.z, "scatter_x": sc.x})
         # and against the preset (one change from it, the rest equal)
-        p = compare(done[n], done["preset"]) if "preset" in done and n not in ("preset", "reference") \
-            else [float("nan")] * 2
-        table.append((n, runs[n].get("label", n) + (f" (stopped at {done[n][0][-1]:.3f} s: {stop_reason(where[n])})"
-                                                     if n in stopped else ""), runs[n]["axis"], against if n != "reference" else "-",
-                      meta.get("E", "?"), meta.get("dt", "?"), done[n][0][-1], cost[n][1], cost[n][0], total,
-                      ref_total / total, e[0], e[1], p[0], p[1],
-                      *[v for o in others
-                        for v in (compare(done[n], done[o]) if o in done and n != o else [float("nan")] * 2)]))
+        p = compare(done[n], done["preset"]) if "preset" in done and n not in ("preset", "reference") else NO_ERRORS
+        label = runs[n].get("label", n)
+        if n in stopped:
+            label += f" (stopped at {done[n].t[-1]:.3f} s: {stop_reason(where[n])})"
+        table.append(Row(run=n, setting=label, axis=runs[n]["axis"], against=against if n != "reference" else "-",
+                         E=meta.get("E", "?"), dt=meta.get("dt", "?"), t_end=done[n].t[-1], cost=cost[n],
+                         speedup=ref_total / total, error=e, vs_preset=p,
+                         vs_others=[compare(done[n], done[o]) if o in done and n != o else NO_ERRORS
+                                    for o in others]))
     os.makedirs(outdir, exist_ok=True)
     csv = os.path.join(outdir, "fidelity.csv")
     with open(csv, "w") as f:
@@ -427,12 +481,14 @@ def report(d, src, outdir):
                 "| total (CPU s) | reference / total | NRMSE z | NRMSE x | z vs preset | x vs preset |" + extra + "\n")
         f.write("| --- " * (15 + 2 * len(others)) + "|\n")
         for r in table:
-            cost_cols = (f"{r[8]:.0f} | {r[9]:.0f} | {r[10]:.1f}" if r[0] not in stopped else "- | - | -")
-            f.write(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]:.3g} | {r[5]:.4g} | {r[6]:.3f} | {r[7]:.0f} | "
-                    f"{cost_cols} | {num4(r[11])} | {num4(r[12])} | {num4(r[13])} | {num4(r[14])} |"
-                    + "".join(f" {num4(v)} |" for v in r[15:]) + "\n")
+            cost_cols = (f"{r.cost.release:.0f} | {r.cost.total:.0f} | {r.speedup:.1f}" if r.run not in stopped
+                         else "- | - | -")
+            f.write(f"| {r.run} | {r.setting} | {r.axis} | {r.against} | {r.E:.3g} | {r.dt:.4g} | {r.t_end:.3f} | "
+                    f"{r.cost.pour:.0f} | {cost_cols} | {num4(r.error.z)} | {num4(r.error.x)} | "
+                    f"{num4(r.vs_preset.z)} | {num4(r.vs_preset.x)} |"
+                    + "".join(f" {num4(e.z)} | {num4(e.x)} |" for e in r.vs_others) + "\n")
         f.write(f"\nSeed-to-seed scatter of one run ({len(group)} beds of the preset): "
-                f"z {sc[0]:.4f}, x {sc[1]:.4f}.\n")
+                f"z {sc.z:.4f}, x {sc.x:.4f}.\n")
         f.write(target(runs, done, cost, stopped, ["reference"] + [o for o in others if o in done]))
         f.write(ensemble_table(ensembles(d), done, cost, stopped))
         level = roll_level(ensembles(d), done, stopped)
@@ -441,18 +497,18 @@ def report(d, src, outdir):
                 + ", ".join(f"{n} {v:.1f}" for n, v in sorted(times.items(), key=lambda kv: (kv[1], kv[0]))) + ".\n")
         by_commit = {}
         for n in done:
-            meta = done[n][3]
+            meta = done[n].meta
             by_commit.setdefault((str(meta.get("commit", "?")), str(meta.get("lammps", "?"))), []).append(n)
         f.write("\nWhere the runs come from (their trajectory headers): "
                 + "; ".join(f"commit {c} (lammps {v}): {', '.join(ns)}" for (c, v), ns in by_commit.items()) + ".\n")
-        per_ms = {y: shift_cost(done[y][0], done[y][2]) for y in ["reference"] + [o for o in others if o in done]}
+        per_ms = {y: shift_cost(done[y].t, done[y].x) for y in ["reference"] + [o for o in others if o in done]}
         f.write("\nWhat a late roll-off costs in x: NRMSE per ms of delay of the curve, "
                 + ", ".join(f"{v:.4f} against `{y}` ({TARGET_NRMSE / v:.1f} ms for {TARGET_NRMSE})"
                             for y, v in per_ms.items()) + ".")
         if fit:
-            f.write(f" The roll-off comes {-fit[0]:.1f} +- {fit[1]:.1f} ms sooner per decade of E (least squares "
-                    f"over the {len(times)} runs timed), so x within {TARGET_NRMSE} of `reference` needs E within "
-                    f"{TARGET_NRMSE / per_ms['reference'] / max(-fit[0], 1e-9):.2f} decades of its E.")
+            f.write(f" The roll-off comes {-fit.slope:.1f} +- {fit.slope_se:.1f} ms sooner per decade of E (least "
+                    f"squares over the {len(times)} runs timed), so x within {TARGET_NRMSE} of `reference` needs E "
+                    f"within {TARGET_NRMSE / per_ms['reference'] / max(-fit.slope, 1e-9):.2f} decades of its E.")
         f.write("\n")
     png = error_vs_cost.plot(error_vs_cost.read_table(csv), os.path.join(outdir, "fidelity.png"),
                              speedup=TARGET_SPEEDUP)
@@ -463,8 +519,8 @@ def report(d, src, outdir):
             f.write(",".join(error_vs_cost.COLUMNS) + "\n")
             measured = set(candidates(runs, done, stopped, o))
             for n in [n for n in done if n == o or n in measured]:
-                e = [0.0, 0.0] if n == o else compare(done[n], done[o])
-                f.write(",".join([n] + [f"{v:.6g}" for v in (sum(cost[n]), *e, *sc)]) + "\n")
+                e = Errors(0.0, 0.0) if n == o else compare(done[n], done[o])
+                f.write(",".join([n] + [f"{v:.6g}" for v in (cost[n].total, *e, *sc)]) + "\n")
         error_vs_cost.plot(error_vs_cost.read_table(path), path[:-len(".csv")] + ".png", speedup=TARGET_SPEEDUP)
     curves_png = curves_figure(runs, done, ensembles(d), os.path.join(outdir, "fidelity_curves.png"))
     return csv, md, png, curves_png
@@ -476,24 +532,24 @@ def curves_figure(runs, done, ens, path):
     covered whatever the number of runs."""
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.6))
     members = {m for ms in ens.values() for m in ms}
-    for n, (t, z, x, _) in done.items():
+    for n, c in done.items():
         if n in members:
             continue
         style = dict(lw=2.2, color="k", label=runs[n].get("label", n), zorder=3) if n == "reference" else \
             dict(lw=0.7, color="0.6", zorder=1)
-        axs[0].plot(t, z * 1e3, **style)
+        axs[0].plot(c.t, c.z * 1e3, **style)
         style.pop("label", None)
-        axs[1].plot(t, x * 1e3, **style)
+        axs[1].plot(c.t, c.x * 1e3, **style)
     if any(n not in members and n != "reference" for n in done):
         axs[0].plot([], [], lw=0.7, color="0.6", label="single runs (one setting, one bed)")
     for name, ms in ens.items():
         have = [m for m in ms if m in done]
         if not have:
             continue
-        for k, a in ((1, axs[0]), (2, axs[1])):
-            avg = averaging.seed_average([(done[m][0], done[m][k] * 1e3) for m in have])
+        for k, a in (("z", axs[0]), ("x", axs[1])):
+            avg = averaging.seed_average([(done[m].t, done[m].column(k) * 1e3) for m in have])
             line, = a.plot(avg["t"], avg["mean"], lw=1.8 if name == "reference" else 1.4, zorder=2,
-                           label=f"{name}: mean of {avg['n']} beds (band: its 95 % interval)" if k == 1 else None)
+                           label=f"{name}: mean of {avg['n']} beds (band: its 95 % interval)" if k == "z" else None)
             a.fill_between(avg["t"], avg["lo"], avg["hi"], color=line.get_color(), alpha=0.2, lw=0)
     axs[0].set_ylabel("penetration z (mm)")
     axs[1].set_ylabel("horizontal displacement x (mm)")
@@ -510,25 +566,28 @@ def curves_figure(runs, done, ens, path):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("definition")
-    ap.add_argument("dir")
-    ap.add_argument("-o", "--outdir", default=None)
+    ap = argparse.ArgumentParser(prog="python -m analysis.fidelity_report", description=__doc__.splitlines()[0])
+    ap.add_argument("definition", help="the ladder (sweeps/fidelity.toml)")
+    ap.add_argument("dir", help="the ladder's outputs (OUT/NAME of python -m sweeps.fidelity run)")
+    ap.add_argument("-o", "--out", default=None, help="where the report goes (default: DIR)")
     ap.add_argument("--collect", default=None, help="copy the raw data of DIR to this directory first")
     a = ap.parse_args(argv)
-    with open(a.definition, "rb") as f:
-        d = tomllib.load(f)
+    try:
+        d = load(a.definition)
+    except DefinitionError as e:
+        print(f"fidelity_report: bad definition: {e}", file=sys.stderr)
+        return 2
     src = a.dir
     if a.collect:
         collect(d, a.dir, a.collect)
         src = a.collect
     try:
-        for p in report(d, src, a.outdir or src):
+        for p in report(d, src, a.out or src):
             print(p)
     except ValueError as e:
         print(f"fidelity_report: {e}", file=sys.stderr)
         return 2
-    with open(os.path.join(a.outdir or src, "fidelity.md")) as f:
+    with open(os.path.join(a.out or src, "fidelity.md")) as f:
         print(f.read())
     return 0
 

@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """What holds the intruder up: the vertical forces on it against its depth.
 
-usage: plot_forces.py TRAJECTORY [TRAJECTORY ...] [--mass M] [-o FIGURE.png]
+usage: python -m analysis.plot_forces TRAJECTORY [TRAJECTORY ...] [--mass M] [-o FIGURE.png]
 
 For each release (trajectory.dat from inputs/in.release): the grains' vertical
 force on the intruder (fgrain_z), the walls' (fwall_z, the plates and side
@@ -23,7 +22,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from readers import read_trajectory  # noqa: E402
+from analysis.readers import read_trajectory  # noqa: E402
 
 G = 9.81
 

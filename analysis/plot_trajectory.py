@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """Plot one release trajectory (trajectory.dat from inputs/in.release).
 
-usage: plot_trajectory.py TRAJECTORY [-o FIGURE.png]
+usage: python -m analysis.plot_trajectory TRAJECTORY [-o FIGURE.png]
 
 Draws the vertical penetration z(t) and the horizontal displacement x(t) away
 from the wall, as in the paper's Fig. XZfit, with the run's provenance header
@@ -16,7 +15,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from readers import read_trajectory  # noqa: E402
+from analysis.readers import read_trajectory  # noqa: E402
 
 
 def main(argv=None):

@@ -123,3 +123,31 @@ def read_log(path):
     if not runs:
         raise ValueError(f"{path}: no 'Loop time' line: not a LAMMPS log, or no run finished")
     return runs
+
+
+_CPU = re.compile(r"^\s*([0-9.]+)% CPU use")
+
+
+def read_cpu_seconds(path):
+    """CPU seconds of every run loop of a LAMMPS log: loop time x procs x the
+    CPU use printed after it (a loop cut off before that line counts nothing).
+    What the runs cost on free cores, however busy the machine was."""
+    total, loop = 0.0, None
+    with open(path, errors="replace") as f:
+        for line in f:
+            m = _LOOP.match(line)
+            if m:
+                loop = float(m.group(1)) * int(m.group(2))
+                continue
+            m = _CPU.match(line)
+            if m and loop is not None:
+                total += loop * float(m.group(1)) / 100.0
+                loop = None
+    return total
+
+
+def last_error(path):
+    """The last ERROR line of a LAMMPS log (stripped), or None."""
+    with open(path, errors="replace") as f:
+        errs = [line.strip() for line in f if line.startswith("ERROR")]
+    return errs[-1] if errs else None

@@ -1,10 +1,9 @@
-#!/usr/bin/env python3
 """Render a sweep's results into a report folder.
 
-usage: report.py SWEEP_DIR [-o REPORT_DIR] [--published DIR]
-       report.py --runs KEY=VALUE:RUN_DIR [KEY=VALUE:RUN_DIR ...] -o REPORT_DIR
+usage: python -m analysis.report SWEEP_DIR [-o REPORT_DIR] [--published DIR]
+       python -m analysis.report --runs KEY=VALUE:RUN_DIR [KEY=VALUE:RUN_DIR ...] -o REPORT_DIR
 
-SWEEP_DIR is results/NAME of sweeps/sweep.py (it holds manifest.json).
+SWEEP_DIR is OUT/NAME of python -m sweeps.sweep run (it holds manifest.json).
 --runs takes releases run by hand instead (each RUN_DIR holds trajectory.dat;
 KEY is the varied parameter, VALUE its value; scale and LAMMPS version come
 from the trajectories' headers). The report holds, as PNG and PDF with a
@@ -31,10 +30,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-import averaging  # noqa: E402
-import claims  # noqa: E402
-import published  # noqa: E402
-import readers  # noqa: E402
+from analysis import averaging, claims, published, readers  # noqa: E402
 
 
 def load_sweep(sweep_dir):

@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """The whole study's cost, from measured per-step costs (performance issue, item 5).
 
-usage: study_cost.py --release-log LOG --pour-log LOG [--pour-summary FILE]
+usage: python -m analysis.study_cost --release-log LOG --pour-log LOG [--pour-summary FILE]
                      [--release-time 1.0] [-o TABLE.md]
 
 Measured: core-seconds per atom-step of a release (the last run of the release
@@ -26,10 +25,8 @@ taller bed with the same contacts per grain); say so next to the table.
 import argparse
 import math
 import os
-import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from readers import read_log, read_summary  # noqa: E402
+from analysis.readers import read_log, read_summary
 
 RLO, RHO, NU, VIMPACT, SAFETY = 1.0e-3, 14.0, 2.0 / 7.0, 1.0, 0.2
 PAPER_GRAINS, PAPER_WIDTH, SHELL = 100000, 0.40, 12480

@@ -110,31 +110,36 @@ foreach(mu 0.9 0.05)
     PASS_REGULAR_EXPRESSION "RELEASE time 0.0010 s .* max_overlap 0\\.[0-2]")
 endforeach()
 
+# The Python tests import the packages analysis and sweeps from the source tree
+set(PY_TEST_ENV PYTHONPATH=${PROJECT_SOURCE_DIR} MPLBACKEND=Agg)
+
 # Python analysis (pytest), also on the files the deck tests wrote
 add_test(NAME python.analysis
   COMMAND ${HELESHAW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)
 set_tests_properties(python.analysis PROPERTIES FIXTURES_REQUIRED quick_release
-  ENVIRONMENT "HELESHAW_DECK_OUT=${DECK_OUT}/quick;MPLBACKEND=Agg")
+  ENVIRONMENT "HELESHAW_DECK_OUT=${DECK_OUT}/quick;${PY_TEST_ENV}")
 
 # reference text carries no record: no commit hash, date or clock time outside results/
 add_test(NAME python.no_history
   COMMAND ${HELESHAW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_check_no_history.py)
-set_tests_properties(python.no_history PROPERTIES LABELS fast)
+set_tests_properties(python.no_history PROPERTIES LABELS fast ENVIRONMENT "${PY_TEST_ENV}")
 
 # the pour benchmark's bed measures on beds with known answers (pytest)
 add_test(NAME python.bed_quality
   COMMAND ${HELESHAW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bed_quality.py)
+set_tests_properties(python.bed_quality PROPERTIES ENVIRONMENT "${PY_TEST_ENV}")
 
-# The sweep runner with the real LAMMPS at the tiny scale (pytest)
-# the fidelity ladder's driver and report on constructed ladders
+# the fidelity ladder's driver (the shared runner) and report on constructed ladders
 add_test(NAME python.fidelity
   COMMAND ${HELESHAW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_fidelity.py)
-set_tests_properties(python.fidelity PROPERTIES TIMEOUT 300)
+set_tests_properties(python.fidelity PROPERTIES TIMEOUT 300
+  ENVIRONMENT "HELESHAW_LMP=${PROJECT_BINARY_DIR}/bin/lmp;${PY_TEST_ENV}")
 
+# The sweep runner with the real LAMMPS at the tiny scale (pytest)
 add_test(NAME python.sweeps
   COMMAND ${HELESHAW_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sweep.py)
 set_tests_properties(python.sweeps PROPERTIES TIMEOUT 1800 PROCESSORS 2
-  ENVIRONMENT "HELESHAW_LMP=${PROJECT_BINARY_DIR}/bin/lmp;${MPI_TEST_ENV}")
+  ENVIRONMENT "HELESHAW_LMP=${PROJECT_BINARY_DIR}/bin/lmp;${MPI_TEST_ENV};${PY_TEST_ENV}")
 
 # `lmp -h` after the set-up lists the plugin's styles
 add_test(NAME setup.lmp_help_lists_plugin_styles COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -h)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # in.release's resume: a release cut short after a restart file (as by a crash)
 # and resumed from that file gives the trajectory of the same release run
-# through; the reader (analysis/readers.py) keeps the resumed rows. Bad values
+# through; the reader (analysis.readers) keeps the resumed rows. Bad values
 # of resume and restart_dt are refused with a message.
 # usage: release_resume_test.sh LMP INPUTS_DIR OUT_DIR BED_DIR PYTHON
 set -uo pipefail
@@ -26,12 +26,11 @@ grep -q "release: resumed from $out/cut/release.restart.a at step" "$out/resumed
 grep -q "^# resumed from $out/cut/release.restart.a at time 1.0" "$out/cut/trajectory.dat" \
   || fail "no resume line in the trajectory"
 
-"$python" - "$here/../analysis" "$out/through/trajectory.dat" "$out/cut/trajectory.dat" <<'PY' || exit 1
+PYTHONPATH="$(cd "$here/.." && pwd)${PYTHONPATH:+:$PYTHONPATH}" "$python" - "$out/through/trajectory.dat" "$out/cut/trajectory.dat" <<'PY' || exit 1
 import sys
-sys.path.insert(0, sys.argv[1])
 import numpy as np
-import readers
-a, b = readers.read_trajectory(sys.argv[2]), readers.read_trajectory(sys.argv[3])
+from analysis import readers
+a, b = readers.read_trajectory(sys.argv[1]), readers.read_trajectory(sys.argv[2])
 A, B = a.data, b.data
 c = {n: k for k, n in enumerate(a.columns)}
 assert A.shape == B.shape, f"rows: {A.shape} run through, {B.shape} cut and resumed"

@@ -5,11 +5,7 @@ import os
 import numpy as np
 import pytest
 
-import averaging
-import claims
-import published
-import readers
-import study_cost
+from analysis import averaging, claims, published, readers, study_cost
 
 HERE = os.path.dirname(__file__)
 
@@ -292,11 +288,11 @@ def assert_fills(png, share=0.8):
 
 
 def test_fidelity_curves_fill_their_figure_with_many_runs(tmp_path):
-    import fidelity_report
+    from analysis import fidelity_report
     t = np.linspace(0, 0.15, 151)
-    done = {f"run{k}": (t, 0.4 * t * (1 + 0.01 * k), 0.1 * np.maximum(t - 0.05, 0) * (1 + 0.02 * k), {})
+    done = {f"run{k}": fidelity_report.Curves(t, 0.4 * t * (1 + 0.01 * k), 0.1 * np.maximum(t - 0.05, 0) * (1 + 0.02 * k))
             for k in range(30)}
-    done["reference"] = (t, 0.4 * t, 0.1 * np.maximum(t - 0.05, 0), {})
+    done["reference"] = fidelity_report.Curves(t, 0.4 * t, 0.1 * np.maximum(t - 0.05, 0))
     runs = {n: {"label": f"setting {n}, bed 1, relaxed 0.02 s"} for n in done}
     ens = {"reference": ["reference", "run0"], "cheap": ["run1", "run2", "run3"]}
     png = fidelity_report.curves_figure(runs, done, ens, str(tmp_path / "curves.png"))
@@ -322,7 +318,7 @@ def fake_run(tmp_path, mu, seed, depth):
 
 
 def test_report_renders_every_figure_with_provenance(tmp_path):
-    import report
+    from analysis import report
     runs = [fake_run(tmp_path, mu, s, 0.05 + 0.01 * (0.9 - mu) + 0.001 * s) for mu in (0.25, 0.5, 0.9) for s in (1, 2, 3)]
     (tmp_path / "manifest.json").write_text(json.dumps(
         {"name": "fric", "scale": "tiny", "bed_policy": "per_run", "lammps": "20250204", "runs": runs}))
@@ -355,7 +351,7 @@ def test_report_renders_every_figure_with_provenance(tmp_path):
 
 
 def test_report_of_runs_by_hand_gives_their_finals(tmp_path):
-    import report
+    from analysis import report
     runs = [fake_run(tmp_path, mu, 1, 0.05 + 0.01 * (0.9 - mu)) for mu in (0.5, 0.9)]
     specs = [f"mu={r['params']['mu']}:{os.path.dirname(r['trajectory'])}" for r in runs]
     out = report.render(None, str(tmp_path / "report"), None, specs)
@@ -372,7 +368,7 @@ def test_report_of_runs_by_hand_gives_their_finals(tmp_path):
 
 
 def test_error_vs_cost_plot(tmp_path):
-    import error_vs_cost
+    from analysis import error_vs_cost
     p = tmp_path / "ladder.csv"
     p.write_text("setting,wall_s,nrmse_z,nrmse_x,scatter_z,scatter_x\n"
                  "reference,3600,0,0,0.012,0.020\nE/10,1100,0.008,0.015,0.012,0.020\n"
@@ -390,7 +386,7 @@ def test_error_vs_cost_plot(tmp_path):
 # --- compare_runs ----------------------------------------------------------------
 
 def test_compare_runs_against_a_reference(tmp_path):
-    import compare_runs
+    from analysis import compare_runs
     head = ("# lammps 20250204 commit x scale tiny seed 1 mu 0.5\n"
             "# time xcm ycm zcm horizontal penetration vx vy vz angle omega gap fwall_x fwall_y fwall_z "
             "fgrain_x fgrain_y fgrain_z ntouch rest ffloor_z\n")

@@ -1,13 +1,17 @@
 """The benchmark's bed measures (tests/bench/bed_quality.py) on beds whose
 answers are known in closed form."""
+import importlib.util
 import math
 import os
-import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "bench"))
-from bed_quality import quality, sampled_fraction  # noqa: E402
+# a benchmark script, not part of the package: loaded from its file
+spec = importlib.util.spec_from_file_location(
+    "bed_quality", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "bench", "bed_quality.py"))
+bed_quality = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(bed_quality)
+quality, sampled_fraction = bed_quality.quality, bed_quality.sampled_fraction
 
 
 def test_sampled_fraction_of_spheres_inside_the_box_is_their_volume():

@@ -1,4 +1,6 @@
-"""The fidelity ladder's driver and report on constructed ladders with known answers."""
+"""The fidelity ladder's driver (through the shared runner) and report on
+constructed ladders with known answers."""
+import json
 import os
 import subprocess
 import sys
@@ -7,12 +9,10 @@ import time
 import numpy as np
 import pytest
 
-import fidelity_report
+from analysis import error_vs_cost, fidelity_report
+from sweeps import fidelity, runner, sweep
 
-HERE = os.path.dirname(__file__)
-ROOT = os.path.join(HERE, "..", "..")
-sys.path.insert(0, os.path.join(ROOT, "sweeps"))
-import fidelity  # noqa: E402
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
 COLUMNS = ("time xcm ycm zcm horizontal penetration vx vy vz angle omega gap fwall_x fwall_y fwall_z "
            "fgrain_x fgrain_y fgrain_z ntouch rest")
@@ -71,13 +71,20 @@ def write_bed(d, loop=200.0):
     open(os.path.join(d, "bed.restart"), "w").write("x")
 
 
+def ladder_cli(toml, out, *args, **kw):
+    """python -m sweeps.fidelity run TOML --out OUT ARGS, from the repository root."""
+    return subprocess.run([sys.executable, "-m", "sweeps.fidelity", "run", str(toml), "--out", str(out), *args],
+                          capture_output=True, text=True, cwd=ROOT, **kw)
+
+
 @pytest.fixture
 def ladder(tmp_path):
+    """The ladder "t" done, its outputs in out/t (--out out): (toml, out/t, t, z, x of the reference)."""
     toml = tmp_path / "ladder.toml"
     toml.write_text(LADDER)
     t = np.linspace(0.0, 0.15, 151)
     zr, xr = 2.0 * t ** 2, np.maximum(t - 0.05, 0.0) * 0.2
-    out = tmp_path / "out"
+    out = tmp_path / "out" / "t"
     write_bed(out / "beds" / "b1")
     write_bed(out / "beds" / "b2")
     write_run(out / "runs" / "reference", t, zr, xr)
@@ -93,7 +100,7 @@ def test_report_numbers(ladder, tmp_path):
     import tomllib
     d = tomllib.loads(toml.read_text())
     csv, md, png, curves = fidelity_report.report(d, str(out), str(tmp_path / "rep"))
-    rows = {r["setting"]: r for r in __import__("error_vs_cost").read_table(csv)}
+    rows = {r["setting"]: r for r in error_vs_cost.read_table(csv)}
     # CPU seconds: release 10 x 1.0 + 100 x 0.5 = 60, pour 200 x 2 ranks x 0.5 = 200
     assert rows["reference"]["wall_s"] == pytest.approx(260.0)
     # z shifted by 1 mm: NRMSE = 0.001 / max z of the reference; x the same: 0
@@ -130,7 +137,7 @@ def test_report_against_other_references(ladder, tmp_path):
     assert next(line for line in lines if line.startswith("| preset |")).endswith("| - | - |")
     # the error-against-cost table and plot against it: the preset at 0, the reference
     # as above, the 0.05 s run left out (shorter than the preset)
-    rows = {r["setting"]: r for r in __import__("error_vs_cost").read_table(str(tmp_path / "rep" / "fidelity_vs_preset.csv"))}
+    rows = {r["setting"]: r for r in error_vs_cost.read_table(str(tmp_path / "rep" / "fidelity_vs_preset.csv"))}
     assert rows["preset"]["nrmse_z"] == 0.0 and "short" not in rows and "preset-seed2" not in rows
     assert rows["reference"]["nrmse_z"] == pytest.approx(0.001 / (zr.max() + 0.001), rel=1e-4)
     assert os.path.getsize(tmp_path / "rep" / "fidelity_vs_preset.png") > 0
@@ -189,12 +196,13 @@ def test_bad_ladder_is_refused(tmp_path, edit, message):
 def test_dry_run_lists_pending_jobs_with_their_variables(ladder, tmp_path):
     toml, out, *_ = ladder
     os.remove(out / "runs" / "preset" / "trajectory.dat")    # preset no longer valid: pending
-    r = subprocess.run([sys.executable, os.path.join(ROOT, "sweeps", "fidelity.py"), "run", str(toml),
-                        "--out", str(out), "--dry-run"], capture_output=True, text=True)
+    r = ladder_cli(toml, out.parent, "--dry-run")
     assert r.returncode == 0, r.stderr
-    lines = r.stdout.splitlines()
-    assert [l.split()[1] for l in lines] == ["preset"]
-    assert "-var scale tiny" in lines[0] and f"-var bed {out}/beds/b1" in lines[0]
+    head, *lines = r.stdout.splitlines()
+    assert head.startswith("t: 4 runs, 3 done, 1 to run;")
+    assert [l.split(":")[0].strip() for l in lines] == ["runs/preset"]
+    assert "'-var' 'scale' 'tiny'" in lines[0] and f"'-var' 'bed' '{out}/beds/b1'" in lines[0]
+    assert not (out / "runs" / "preset").with_suffix(".partial").exists()    # nothing changed
 
 
 def test_a_running_job_is_adopted_not_restarted(ladder, tmp_path):
@@ -204,41 +212,50 @@ def test_a_running_job_is_adopted_not_restarted(ladder, tmp_path):
     # a live process owns the partial directory
     sleeper = subprocess.Popen(["sleep", "3"])
     (out / "runs" / "preset.partial" / "owner").write_text(f"{sleeper.pid}\n")
-    r = subprocess.run([sys.executable, os.path.join(ROOT, "sweeps", "fidelity.py"), "run", str(toml),
-                        "--out", str(out)], capture_output=True, text=True, timeout=60,
-                       env=dict(os.environ, LMP="/bin/false"))
+    r = ladder_cli(toml, out.parent, timeout=60, env=dict(os.environ, HELESHAW_LMP="/bin/false"))
     sleeper.wait()
-    assert "preset still running" in r.stdout
-    # it ended without a valid trajectory: failed, not rerun (LMP would fail anyway)
-    assert "not done: preset" in r.stdout and r.returncode == 1
+    assert "runs/preset still running" in r.stdout
+    # it ended without a valid trajectory: failed, not rerun (lmp would fail anyway)
+    assert "not done: runs/preset" in r.stdout and r.returncode == 1
 
 
 def test_a_job_done_on_rerun_loses_its_earlier_error(tmp_path):
     # the manifest keeps every job's record across invocations; a job that
     # failed once and then succeeded must not still read as failed
-    d = {"name": "t", "path": "t.toml", "parallel": 1}
-    lad = fidelity.Ladder(d, tmp_path)
-    lad.record("run/a", status="failed", error="bed b failed", wall_s=1.0)
-    lad.record("run/a", status="done", wall_s=2.0)
-    again = fidelity.Ladder(d, tmp_path)    # as read back by the next invocation
-    assert again.manifest["jobs"]["run/a"] == {"status": "done", "wall_s": 2.0}
+    def run():
+        return runner.Runner("t", tmp_path, [runner.Job(id="beds/b", pour={})], "t.toml", "sweeps.fidelity")
+    lad = run()
+    lad.record("beds/b", "failed", error="ERROR: the pour failed", wall=1.0)
+    lad.write_manifest()
+    write_bed(tmp_path / "t" / "beds" / "b")
+    lad.record("beds/b", "done", wall=2.0)
+    lad.write_manifest()
+    again = run()    # the next invocation: reads it back and keeps it
+    again.prepare()
+    rec = json.load(open(tmp_path / "t" / "manifest.json"))["runs"][0]
+    assert rec["status"] == "done" and rec["wall_time_s"] == 2.0 and "error" not in rec
 
 
 def test_jobs_start_in_the_files_order_of_runs(tmp_path):
     # runs in the file's order: a long run listed first gets its bed poured
     # before shorter runs on existing beds take the slots (issue 5: the 5 GPa bed)
-    d = {"name": "t", "path": "t.toml", "parallel": 2,
-         "runs": {"long": {"bed": "new"}, "quick": {"bed": "old"}, "later": {"bed": "new2"}}}
+    long, quick, later = (runner.Job(id=f"runs/{n}", release={}, bed=f"beds/{b}")
+                          for n, b in (("long", "new"), ("quick", "old"), ("later", "new2")))
     write_bed(tmp_path / "beds" / "old")
-    lad = fidelity.Ladder(d, tmp_path)
-    runs, beds = ["long", "quick", "later"], ["new", "new2"]
-    assert lad.next_job(runs, beds, set()) == ("bed", "new")
+
+    def there(bed):
+        return runner.bed_valid(str(tmp_path / bed))
+    runs, beds = [long, quick, later], ["beds/new", "beds/new2"]
+    assert runner.next_job(runs, beds, set(), there) == "beds/new"
     # "new" being poured: the next run whose bed exists
-    assert lad.next_job(runs, ["new2"], {"new"}) == ("run", "quick")
-    assert lad.next_job(["long", "later"], ["new2"], {"new"}) == ("bed", "new2")
-    assert lad.next_job(["long", "later"], [], {"new", "new2"}) is None
+    assert runner.next_job(runs, ["beds/new2"], {"beds/new"}, there) is quick
+    assert runner.next_job([long, later], ["beds/new2"], {"beds/new"}, there) == "beds/new2"
+    assert runner.next_job([long, later], [], {"beds/new", "beds/new2"}, there) is None
     write_bed(tmp_path / "beds" / "new")
-    assert lad.next_job(["long", "later"], [], {"new2"}) == ("run", "long")
+    assert runner.next_job([long, later], [], {"beds/new2"}, there) is long
+    # a sweep's run pours its own bed: it starts at once
+    own = runner.Job(id="mu0.5_seed1", pour={}, release={})
+    assert runner.next_job([own, long], ["beds/new2"], set(), there) is own
 
 
 def test_report_states_the_target_against_each_yardstick(ladder, tmp_path):
@@ -269,21 +286,22 @@ def test_a_release_cut_off_resumes_and_its_cost_counts_both_parts(ladder, tmp_pa
     toml, out, t, zr, xr = ladder
     import tomllib
     d = tomllib.loads(toml.read_text())
-    lad = fidelity.Ladder(fidelity.load(str(toml)), out)
-    work = lad.run_dir("preset") + ".partial"
+    lad = fidelity.runner(fidelity.load(str(toml)), out.parent)
+    job = lad.jobs["runs/preset"]
+    work = lad.path("runs/preset") + ".partial"
     os.makedirs(work)
-    assert "-var resume" not in " ".join(lad.run_command("preset", work))
+    assert "'resume'" not in lad.script(job)
     # a restart file and its .rigid (written after it): the release goes on from it
     for f in ("release.restart.a", "release.restart.a.rigid"):
         open(os.path.join(work, f), "w").write("x")
-    assert f"-var resume {work}/release.restart.a" in " ".join(lad.run_command("preset", work))
+    assert f"'-var' 'resume' '{work}/release.restart.a'" in lad.script(job)
     # a newer .b cut off while being written (its .rigid older than it): not taken
     open(os.path.join(work, "release.restart.b.rigid"), "w").write("x")
     time.sleep(0.02)
     open(os.path.join(work, "release.restart.b"), "w").write("x")
     os.utime(os.path.join(work, "release.restart.a"), (time.time() - 10, time.time() - 10))
     os.utime(os.path.join(work, "release.restart.a.rigid"), (time.time() - 9, time.time() - 9))
-    assert f"-var resume {work}/release.restart.a" in " ".join(lad.run_command("preset", work))
+    assert f"'-var' 'resume' '{work}/release.restart.a'" in lad.script(job)
     # the cost of a resumed run: its log and the cut run's (loop time x CPU use)
     d2 = out / "runs" / "reference"
     with open(d2 / "log.release.cut-1", "w") as f:
@@ -332,25 +350,30 @@ def test_a_job_that_failed_on_this_commit_is_not_retried(ladder, tmp_path, monke
     # the runs are deterministic: a failure with an ERROR line on the same clean
     # commit would only fail again; killed, or on another or a modified commit, it is retried
     err = "ERROR: fix dem/guard: overlap 0.9 of the smaller radius"
-    assert fidelity.failed_before({"status": "failed", "error": err, "commit": "abc"}, "abc")
-    assert not fidelity.failed_before({"status": "failed", "error": err, "commit": "abc"}, "def")
-    assert not fidelity.failed_before({"status": "failed", "error": err, "commit": "abc-dirty"}, "abc-dirty")
-    assert not fidelity.failed_before({"status": "failed", "error": err}, "abc")    # recorded before commits were
-    assert not fidelity.failed_before({"status": "failed", "commit": "abc",
-                                       "error": "no ERROR line (killed, or crashed without a message)"}, "abc")
-    assert not fidelity.failed_before({"status": "done", "commit": "abc"}, "abc")
+
+    def rec(status="failed", **kw):
+        return runner.Record(id="runs/preset", kind="release", status=status, path="", **kw)
+    assert runner.failed_before(rec(error=err, git_commit="abc"), "abc")
+    assert not runner.failed_before(rec(error=err, git_commit="abc"), "def")
+    assert not runner.failed_before(rec(error=err, git_commit="abc-dirty"), "abc-dirty")
+    assert not runner.failed_before(rec(error=err), "abc")    # recorded without its commit
+    assert not runner.failed_before(rec(git_commit="abc",
+                                        error="no ERROR line (killed, or crashed without a message)"), "abc")
+    assert not runner.failed_before(rec(status="done", git_commit="abc"), "abc")
+    assert not runner.failed_before(None, "abc")
     toml, out, *_ = ladder
     os.remove(out / "runs" / "preset" / "trajectory.dat")    # preset pending, and failed before
-    monkeypatch.setattr(fidelity, "git_commit", lambda: "abc")
-    monkeypatch.setenv("LMP", "/bin/false")
-    lad = fidelity.Ladder(fidelity.load(str(toml)), out)
-    lad.record("run/preset", status="failed", error=err, commit="abc")
-    assert fidelity.Ladder(fidelity.load(str(toml)), out).execute() == 1
+    monkeypatch.setattr(runner, "git_commit", lambda: "abc")
+    monkeypatch.setenv("HELESHAW_LMP", "/bin/false")
+    lad = fidelity.runner(fidelity.load(str(toml)), out.parent)
+    lad.record("runs/preset", "failed", error=err)
+    lad.write_manifest()
+    assert fidelity.runner(fidelity.load(str(toml)), out.parent).execute() == 1
     said = capsys.readouterr().out
-    assert f"run preset failed on this commit before ({err}): not retried" in said
-    assert "start run preset" not in said
-    assert fidelity.Ladder(fidelity.load(str(toml)), out, retry=True).execute() == 1
-    assert "start run preset" in capsys.readouterr().out
+    assert f"runs/preset failed on this commit before ({err}): not retried" in said
+    assert "start runs/preset" not in said
+    assert fidelity.runner(fidelity.load(str(toml)), out.parent, retry=True).execute() == 1
+    assert "start runs/preset" in capsys.readouterr().out
 
 
 def test_a_bed_cut_off_goes_on_from_its_pour_restart_file(tmp_path):
@@ -360,7 +383,7 @@ def test_a_bed_cut_off_goes_on_from_its_pour_restart_file(tmp_path):
     if not os.path.exists(lmp):
         pytest.skip("no built lmp")
     out = tmp_path / "out"
-    work = out / "beds" / "b1.partial"
+    work = out / "t" / "beds" / "b1.partial"
     work.mkdir(parents=True)
     r = subprocess.run([lmp, "-in", "in.pour", "-var", "scale", "tiny", "-var", "out", str(work),
                         "-var", "maxtime", "2e-4", "-log", "none", "-screen", "none"],
@@ -371,15 +394,18 @@ def test_a_bed_cut_off_goes_on_from_its_pour_restart_file(tmp_path):
     toml = tmp_path / "l.toml"
     toml.write_text('name = "t"\nscale = "tiny"\nparallel = 1\n[beds.b1]\nseed = 1\n'
                     '[runs.reference]\nbed = "b1"\naxis = "reference"\nmaxtime = 0.002\n')
-    r = subprocess.run([sys.executable, os.path.join(ROOT, "sweeps", "fidelity.py"), "run", str(toml),
-                        "--out", str(out)], capture_output=True, text=True, timeout=600,
-                       env=dict(os.environ, LMP=lmp))
+    r = ladder_cli(toml, out, timeout=600, env=dict(os.environ, HELESHAW_LMP=lmp))
     assert r.returncode == 0, r.stdout + r.stderr
-    assert f"bed b1: resuming from {work}/pour.restart.a" in r.stdout
-    bed = out / "beds" / "b1"
+    assert f"beds/b1: resuming the pour from {work}/pour.restart.a" in r.stdout
+    bed = out / "t" / "beds" / "b1"
     assert (bed / "log.pour.cut-1").read_text().startswith("Loop time of 3")
     assert "Reading restart file" in (bed / "log.pour").read_text()
-    assert fidelity.bed_valid(str(bed)) and fidelity.run_valid(str(out / "runs" / "reference"))
+    assert runner.bed_valid(str(bed)) and runner.run_valid(str(out / "t" / "runs" / "reference"))
+    # the manifest a sweep writes: both jobs done, with their wall time and provenance
+    recs = {r["id"]: r for r in json.load(open(out / "t" / "manifest.json"))["runs"]}
+    assert [recs[i]["status"] for i in ("beds/b1", "runs/reference")] == ["done", "done"]
+    assert recs["beds/b1"]["wall_time_s"] > 0 and recs["runs/reference"]["lammps"] == "20250204"
+    assert os.path.exists(recs["runs/reference"]["trajectory"])
 
 
 def test_the_cost_of_a_late_roll_off_and_its_trend_in_E(ladder):
@@ -389,8 +415,72 @@ def test_the_cost_of_a_late_roll_off_and_its_trend_in_E(ladder):
     rmse = np.sqrt((98 * 0.0006 ** 2 + 0.0002 ** 2 + 0.0004 ** 2) / 151)
     assert fidelity_report.shift_cost(t, xr) == pytest.approx(rmse / 0.02 / 3.0, rel=1e-6)
     # roll-off 5 ms sooner per decade, exactly: slope -5, no error; one stiffness: no trend
-    done = {n: (None, None, None, {"E": e}) for n, e in (("a", 1e7), ("b", 1e8), ("c", 1e9))}
-    slope, se, icpt = fidelity_report.rolloff_trend(done, {"a": 80.0, "b": 75.0, "c": 70.0})
+    done = {n: fidelity_report.Curves(t, zr, xr, {"E": e}) for n, e in (("a", 1e7), ("b", 1e8), ("c", 1e9))}
+    slope, se, icpt = fidelity_report.rolloff_trend(fidelity_report.stiffness(done), {"a": 80.0, "b": 75.0, "c": 70.0})
     assert slope == pytest.approx(-5.0) and se == pytest.approx(0.0, abs=1e-9) and icpt == pytest.approx(115.0)
-    same = {n: (None, None, None, {"E": 5e7}) for n in "abc"}
+    same = {n: 5e7 for n in "abc"}
     assert fidelity_report.rolloff_trend(same, {"a": 80.0, "b": 75.0, "c": 70.0}) is None
+
+
+# --- one runner: the ladder and a sweep write one manifest schema -------------------
+
+RECORD_KEYS = {"id", "kind", "status", "path", "wall_time_s", "git_commit", "lammps"}
+
+
+def test_the_ladder_and_a_sweep_write_one_manifest(ladder, tmp_path):
+    toml, out, *_ = ladder
+    fidelity.runner(fidelity.load(str(toml)), out.parent).prepare()
+    lad = json.load(open(out / "manifest.json"))
+    sw_toml = tmp_path / "s.toml"
+    sw_toml.write_text('name = "s"\nscale = "tiny"\nseeds = [1]\n[vary]\nmu = [0.5]\n')
+    t = np.linspace(0.0, 0.15, 151)
+    write_run(tmp_path / "out" / "s" / "mu0.5_seed1", t, t, t)
+    sweep.runner(sweep.load_definition(str(sw_toml)), tmp_path / "out").prepare()
+    sw = json.load(open(tmp_path / "out" / "s" / "manifest.json"))
+    for m in (lad, sw):
+        assert {"name", "definition", "git_commit", "lammps", "runs"} <= set(m)
+        for r in m["runs"]:
+            assert RECORD_KEYS <= set(r), r
+    # every job of the ladder, beds and runs, each done; its releases' provenance from their headers
+    assert [r["id"] for r in lad["runs"]] == ["beds/b1", "beds/b2", "runs/reference", "runs/preset",
+                                              "runs/preset-seed2", "runs/short"]
+    assert {r["status"] for r in lad["runs"]} == {"done"}
+    rel = lad["runs"][2]
+    assert rel["kind"] == "release" and rel["git_commit"] == "abc" and rel["lammps"] == "20250204"
+    assert rel["trajectory"] == str(out / "runs" / "reference" / "trajectory.dat")
+    assert [(r["id"], r["kind"], r["status"], r["params"], r["seed"]) for r in sw["runs"]] == \
+        [("mu0.5_seed1", "release", "done", {"mu": 0.5}, 1)]
+
+
+def test_a_corrupted_ladder_run_is_set_aside_and_its_partial_kept_to_resume(ladder):
+    # the sweep's resume rules hold for the ladder: a finished run that no
+    # longer reads as valid goes to NAME.bad-1; a partial run with a restart
+    # file to go on from stays; one without is cleared
+    toml, out, *_ = ladder
+    (out / "runs" / "preset" / "trajectory.dat").write_text("# garbage\n")
+    work = out / "runs" / "short.partial"
+    work.mkdir()
+    for f in ("release.restart.a", "release.restart.a.rigid"):
+        (work / f).write_text("x")
+    (out / "runs" / "preset-seed2.partial").mkdir()
+    lad = fidelity.runner(fidelity.load(str(toml)), out.parent)
+    waiting, beds, adopted, refused = lad.prepare()
+    assert [j.id for j in waiting] == ["runs/preset"] and beds == [] and adopted == refused == []
+    assert (out / "runs" / "preset.bad-1" / "trajectory.dat").exists()
+    assert not (out / "runs" / "preset").exists()
+    assert (work / "release.restart.a").exists()    # short is done, its partial left alone
+    assert not (out / "runs" / "preset-seed2.partial").exists()    # done already: a stray partial goes
+
+
+def test_the_committed_ladder_manifest_is_in_the_runners_schema():
+    # results/fidelity/manifest.json: one record per job of sweeps/fidelity.toml that ran
+    m = json.load(open(os.path.join(ROOT, "results", "fidelity", "manifest.json")))
+    ids = set(runner.Runner("fidelity", os.path.join(ROOT, "results"), fidelity.jobs(
+        fidelity.load(os.path.join(ROOT, "sweeps", "fidelity.toml"))), "", "sweeps.fidelity").jobs)
+    assert m["name"] == "fidelity"
+    recs = [runner.Record.from_json(r) for r in m["runs"]]
+    assert {r.id for r in recs} <= ids and len(recs) > 40
+    for r in recs:
+        assert r.status in ("done", "failed") and r.kind == ("bed" if r.id.startswith("beds/") else "release")
+        assert r.wall_time_s > 0 and r.git_commit and r.command
+        assert (r.status == "failed") == (r.error is not None)

@@ -10,8 +10,12 @@ import time
 
 import pytest
 
+from analysis import readers
+from sweeps.runner import pour_resume_point
+
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-SWEEP = os.path.join(ROOT, "sweeps", "sweep.py")
+# the sweep's command line, run from the repository root
+SWEEP = [sys.executable, "-m", "sweeps.sweep"]
 LMP = os.environ.get("HELESHAW_LMP", os.path.join(ROOT, "build", "bin", "lmp"))
 needs_lmp = pytest.mark.skipif(not os.path.exists(LMP), reason="no built lmp")
 
@@ -34,7 +38,7 @@ ONE_RUN = TINY.replace("seeds = [1, 2]", "seeds = [1]").replace("mu = [0.1, 0.5]
 def kill_once_there(defn, out, path, after=0.0):
     """Start the sweep, kill it (its whole process group) once path exists and
     `after` s more have passed; returns whether path appeared within 10 minutes."""
-    proc = subprocess.Popen([sys.executable, SWEEP, "run", defn, "--out", out],
+    proc = subprocess.Popen(SWEEP + ["run", defn, "--out", out], cwd=ROOT,
                             stdout=subprocess.DEVNULL, start_new_session=True)
     deadline = time.time() + 600
     while time.time() < deadline and not os.path.exists(path):
@@ -46,7 +50,7 @@ def kill_once_there(defn, out, path, after=0.0):
 
 
 def sweep(defn, out, *args, **kw):
-    return subprocess.run([sys.executable, SWEEP, "run", defn, "--out", out, *args],
+    return subprocess.run(SWEEP + ["run", defn, "--out", out, *args], cwd=ROOT,
                           capture_output=True, text=True, **kw)
 
 
@@ -66,7 +70,7 @@ def definition(tmp_path):
 def test_tiny_sweep_end_to_end_then_resume_and_redo(definition, tmp_path):
     out = str(tmp_path / "out")
     # start, kill once the first run is in, then rerun
-    proc = subprocess.Popen([sys.executable, SWEEP, "run", definition, "--out", out, "--parallel", "1"],
+    proc = subprocess.Popen(SWEEP + ["run", definition, "--out", out, "--parallel", "1"], cwd=ROOT,
                             stdout=subprocess.PIPE, text=True, start_new_session=True)
     deadline = time.time() + 600
     while time.time() < deadline:
@@ -107,8 +111,8 @@ def test_tiny_sweep_end_to_end_then_resume_and_redo(definition, tmp_path):
     assert [x["status"] for x in manifest(out)["runs"]] == ["done"] * 4
 
     # and the report renders from the real sweep
-    rep = subprocess.run([sys.executable, os.path.join(ROOT, "analysis", "report.py"),
-                          os.path.join(out, "tiny")], capture_output=True, text=True)
+    rep = subprocess.run([sys.executable, "-m", "analysis.report", os.path.join(out, "tiny")], cwd=ROOT,
+                         capture_output=True, text=True)
     assert rep.returncode == 0, rep.stderr
     for name in ("curves.png", "finals.pdf", "claims.txt"):
         assert os.path.getsize(os.path.join(out, "tiny", "report", name)) > 0
@@ -155,11 +159,12 @@ def test_dry_run_lists_every_run_and_runs_nothing(definition, tmp_path):
 
 
 def test_slurm_script(definition, tmp_path):
-    r = subprocess.run([sys.executable, SWEEP, "slurm", definition, "--out", str(tmp_path)],
+    r = subprocess.run(SWEEP + ["slurm", definition, "--out", str(tmp_path)], cwd=ROOT,
                        capture_output=True, text=True)
     assert r.returncode == 0
     text = (tmp_path / "tiny" / "slurm_array.sh").read_text()
     assert "#SBATCH --array=0-3" in text and "--only \"$SLURM_ARRAY_TASK_ID\"" in text
+    assert f"-m sweeps.sweep run {definition} --out {tmp_path} " in text
 
 
 @needs_lmp
@@ -207,8 +212,6 @@ def test_a_release_cut_off_resumes_from_its_restart_file(tmp_path):
     assert os.path.exists(os.path.join(final, "log.release.cut-1"))    # the cut run's log kept
     text = open(os.path.join(final, "trajectory.dat")).read()
     assert text.count("# resumed from ") == 1
-    sys.path.insert(0, os.path.join(ROOT, "analysis"))
-    import readers
     tr = readers.read_trajectory(os.path.join(final, "trajectory.dat"))
     # one row a ms, 0 to 0.03 s, time increasing (the rows written twice are read once)
     assert len(tr.data) == 30 and abs(tr["time"][-1] - 0.03) < 2e-3
@@ -253,8 +256,6 @@ def test_a_pour_cut_off_goes_on_from_its_newest_readable_restart_file(tmp_path):
     rows = [l.split() for l in log.splitlines()]
     first = next(int(w[0]) for w in rows if len(w) == 7 and w[0].isdigit())
     assert first > 0 and first % 2000 == 0, first
-    sys.path.insert(0, os.path.join(ROOT, "analysis"))
-    import readers
     assert readers.read_summary(os.path.join(final, "bed.summary"))["grains"] == 600    # tiny: all in
     assert manifest(out)["runs"][0]["status"] == "done"
     assert not [f for f in os.listdir(final) if f.startswith("pour.restart.")]
@@ -264,8 +265,6 @@ def test_a_pour_cut_off_goes_on_from_its_newest_readable_restart_file(tmp_path):
 def test_a_pour_restart_file_cut_while_written_is_passed_over(tmp_path):
     # the newer file truncated (as by a kill inside write_restart): LAMMPS
     # refuses it, so the older complete one is taken; neither readable: none
-    sys.path.insert(0, os.path.join(ROOT, "sweeps"))
-    import sweep as sw
     r = subprocess.run([LMP, "-in", "in.pour", "-var", "scale", "tiny", "-var", "out", str(tmp_path),
                         "-var", "maxtime", "2e-4", "-log", "none", "-screen", "none"],
                        cwd=os.path.join(ROOT, "inputs"))
@@ -275,10 +274,10 @@ def test_a_pour_restart_file_cut_while_written_is_passed_over(tmp_path):
     time.sleep(0.02)
     (tmp_path / "pour.restart.b").write_bytes(good[: len(good) - 8])
     assert os.path.getmtime(tmp_path / "pour.restart.b") > os.path.getmtime(tmp_path / "pour.restart.a")
-    assert sw.pour_resume_point(str(tmp_path), LMP) == str(tmp_path / "pour.restart.a")
+    assert pour_resume_point(str(tmp_path), LMP) == str(tmp_path / "pour.restart.a")
     (tmp_path / "pour.restart.a").write_bytes(good[:1000])
-    assert sw.pour_resume_point(str(tmp_path), LMP) is None
-    assert sw.pour_resume_point(str(tmp_path / "nothing"), LMP) is None
+    assert pour_resume_point(str(tmp_path), LMP) is None
+    assert pour_resume_point(str(tmp_path / "nothing"), LMP) is None
 
 
 @needs_lmp
@@ -289,7 +288,7 @@ def test_job_array_tasks_keep_each_others_records(tmp_path):
     p = tmp_path / "array.toml"
     p.write_text(TINY.replace("seeds = [1, 2]", "seeds = [1]").replace("mu = [0.1, 0.5]", "N = [200, 1200]"))
     out = str(tmp_path / "out")
-    long = subprocess.Popen([sys.executable, SWEEP, "run", str(p), "--out", out, "--only", "1"],
+    long = subprocess.Popen(SWEEP + ["run", str(p), "--out", out, "--only", "1"], cwd=ROOT,
                             stdout=subprocess.DEVNULL, start_new_session=True)
     deadline = time.time() + 600
     while time.time() < deadline:
