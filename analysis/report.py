@@ -40,7 +40,8 @@ def load_sweep(sweep_dir):
             m = json.load(f)
     except (OSError, ValueError) as e:
         raise ValueError(f"{path}: cannot read the manifest: {e}") from None
-    done = [r for r in m["runs"] if r["status"] == "done"]
+    # the releases (a per_seed sweep's beds are jobs of the manifest too)
+    done = [r for r in m["runs"] if r["status"] == "done" and r.get("kind", "release") == "release"]
     if not done:
         raise ValueError(f"{path}: no finished runs")
     keys = sorted({k for r in done for k in r["params"]})

@@ -18,5 +18,5 @@ cd "$here/inputs"
 # the intruder 75 mm across; at about 0.17 s it lands on grains lying on the floor,
 # which overlap it past the guard bound at this soft E (README, Known limits).
 run -in in.release -var bed "$out" -var scale quick -var maxtime "${MAXTIME:-0.15}" -log "$out/log.release"
-"$HELESHAW_PYTHON" "$here/analysis/plot_trajectory.py" "$out/trajectory.dat" -o "$out/trajectory.png"
+"$HELESHAW_PYTHON" -m analysis.plot_trajectory "$out/trajectory.dat" -o "$out/trajectory.png"
 echo "quick scene done: $out/trajectory.dat, $out/trajectory.png"

@@ -3,7 +3,7 @@
 # release without, side by side on two cores (one rank each, so both see the
 # same machine), from one bed or from one restart file of a release.
 # Prints each run's CPU seconds (loop time x CPU use, from its log), their
-# ratio, the sleepers at the end, and analysis/compare_runs.py's NRMSE of
+# ratio, the sleepers at the end, and analysis.compare_runs's NRMSE of
 # z(t) and x(t) and final differences (the run with sleep against the one
 # without).
 # usage: tests/bench/bench_sleep.sh BED_DIR [SECONDS] [-var NAME VALUE ...]
@@ -47,4 +47,4 @@ echo "  sleep args: ${SLEEP:-the fix defaults}; common: $*"
 printf "  %-8s %10s\n" run "CPU s"
 printf "  %-8s %10s\n" nosleep "${cpu[nosleep]}" sleep "${cpu[sleep]}"
 echo "  CPU ratio (no sleep / sleep): $(py "${cpu[nosleep]}/${cpu[sleep]}"); grains asleep at the end: $asleep"
-"$HELESHAW_PYTHON" "$here/analysis/compare_runs.py" "$out/sleep/trajectory.dat" "$out/nosleep/trajectory.dat"
+"$HELESHAW_PYTHON" -m analysis.compare_runs "$out/sleep/trajectory.dat" "$out/nosleep/trajectory.dat"
