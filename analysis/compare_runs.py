@@ -57,7 +57,7 @@ def cpu_per_sim_second(samples, names):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m analysis.compare_runs", description=__doc__.splitlines()[0])
     ap.add_argument("run")
     ap.add_argument("reference")
     ap.add_argument("--samples")

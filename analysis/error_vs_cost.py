@@ -77,7 +77,7 @@ def plot(rows, out, target=0.03, speedup=None):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m analysis.error_vs_cost", description=__doc__.splitlines()[0])
     ap.add_argument("table")
     ap.add_argument("-o", "--output", default=None)
     a = ap.parse_args(argv)

@@ -44,7 +44,7 @@ def bands(depth, force, width=0.025):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m analysis.plot_forces", description=__doc__.splitlines()[0])
     ap.add_argument("trajectories", nargs="+")
     ap.add_argument("--mass", type=float, default=None, help="intruder mass (kg); default: the header's M")
     ap.add_argument("-o", "--output", default=None)

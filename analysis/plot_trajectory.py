@@ -19,7 +19,7 @@ from analysis.readers import read_trajectory  # noqa: E402
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m analysis.plot_trajectory", description=__doc__.splitlines()[0])
     ap.add_argument("trajectory")
     ap.add_argument("-o", "--output", default=None)
     args = ap.parse_args(argv)

@@ -172,7 +172,7 @@ def render(sweep_dir, out, published_dir=None, runs=None):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m analysis.report", description=__doc__.splitlines()[0])
     ap.add_argument("sweep_dir", nargs="?")
     ap.add_argument("--runs", nargs="+", metavar="KEY=VALUE:RUN_DIR", help="releases run by hand")
     ap.add_argument("-o", "--out", default=None)

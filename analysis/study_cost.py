@@ -105,7 +105,8 @@ def table(rows, release_cost, pour_cost, release_time):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(prog="python -m analysis.study_cost", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--release-log", required=True)
     p.add_argument("--pour-log", required=True)
     p.add_argument("--pour-summary", help="bed.summary of that pour (default: next to its log)")

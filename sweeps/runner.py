@@ -279,10 +279,17 @@ def owner(work):
     try:
         with open(os.path.join(work, "owner")) as f:
             pid = int(f.read().split()[0])
-        os.kill(pid, 0)
-        return None if zombie(pid) else pid
     except (OSError, ValueError, IndexError):
         return None
+    return pid if alive(pid) else None
+
+
+def alive(pid):
+    try:
+        os.kill(pid, 0)
+    except OSError:
+        return False
+    return not zombie(pid)
 
 
 def zombie(pid):
@@ -301,18 +308,10 @@ class Adopted:
         self.pid, self.returncode = pid, None
 
     def poll(self):
-        if self.returncode is None and _alive(self.pid):
+        if self.returncode is None and alive(self.pid):
             return None
         self.returncode = 0    # unknown: its outputs decide
         return 0
-
-
-def _alive(pid):
-    try:
-        os.kill(pid, 0)
-        return not zombie(pid)
-    except OSError:
-        return False
 
 
 def failed_before(rec, commit):
@@ -514,8 +513,8 @@ class Runner:
         waiting = [j for j in self.releases() if j.id in self.mine and state[j.id] == "todo"]
         needed = {j.bed for j in waiting if j.bed}
         beds = [i for i in self.jobs if i in needed and state[i] == "todo"]
-        adopted = [i for i in self.mine if state[i] == "owned"]
-        refused = [i for i in self.mine if state[i] == "failed"]
+        adopted = [i for i in self.jobs if i in self.mine and state[i] == "owned"]
+        refused = [i for i in self.jobs if i in self.mine and state[i] == "failed"]
         self.write_manifest()
         return waiting, beds, adopted, refused
 
@@ -530,8 +529,9 @@ class Runner:
         print(f"{self.name}: {len(rel)} runs, {sum(state[j.id] == 'done' for j in rel)} done, "
               f"{len(todo)} to run" + (f", {len(beds)} beds to pour" if beds else "")
               + f"; {self.parallel} at a time, {self.ranks} rank(s) each")
-        for i in [i for i in mine if state[i] in ("owned", "failed")]:
-            print(f"  {i}: {'running under another invocation' if state[i] == 'owned' else 'failed on this commit before: not retried'}")
+        said = {"owned": "running under another invocation", "failed": "failed on this commit before: not retried"}
+        for i in [i for i in self.jobs if i in mine and state[i] in said]:
+            print(f"  {i}: {said[state[i]]}")
         for i in beds + [j.id for j in todo]:
             job = self.jobs[i]
             print(f"  {i}: {self.script(job, self.pour_from(job, self.path(i) + '.partial'))}")
