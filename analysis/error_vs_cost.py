@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """Error against run time: the fidelity ladder's log-log plot.
 
-usage: error_vs_cost.py TABLE.csv [-o FIGURE]
+usage: python -m analysis.error_vs_cost TABLE.csv [-o FIGURE]
 
 TABLE.csv (written by the fidelity study, one row per setting):
     setting,wall_s,nrmse_z,nrmse_x,scatter_z,scatter_x
@@ -78,7 +77,7 @@ def plot(rows, out, target=0.03, speedup=None):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m analysis.error_vs_cost", description=__doc__.splitlines()[0])
     ap.add_argument("table")
     ap.add_argument("-o", "--output", default=None)
     a = ap.parse_args(argv)

@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """What holds the intruder up: the vertical forces on it against its depth.
 
-usage: plot_forces.py TRAJECTORY [TRAJECTORY ...] [--mass M] [-o FIGURE.png]
+usage: python -m analysis.plot_forces TRAJECTORY [TRAJECTORY ...] [--mass M] [-o FIGURE.png]
 
 For each release (trajectory.dat from inputs/in.release): the grains' vertical
 force on the intruder (fgrain_z), the walls' (fwall_z, the plates and side
@@ -23,7 +22,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from readers import read_trajectory  # noqa: E402
+from analysis.readers import read_trajectory  # noqa: E402
 
 G = 9.81
 
@@ -45,7 +44,7 @@ def bands(depth, force, width=0.025):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m analysis.plot_forces", description=__doc__.splitlines()[0])
     ap.add_argument("trajectories", nargs="+")
     ap.add_argument("--mass", type=float, default=None, help="intruder mass (kg); default: the header's M")
     ap.add_argument("-o", "--output", default=None)

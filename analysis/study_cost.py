@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
 """The whole study's cost, from measured per-step costs (performance issue, item 5).
 
-usage: study_cost.py --release-log LOG --pour-log LOG [--pour-summary FILE]
+usage: python -m analysis.study_cost --release-log LOG --pour-log LOG [--pour-summary FILE]
                      [--release-time 1.0] [-o TABLE.md]
 
 Measured: core-seconds per atom-step of a release (the last run of the release
@@ -26,10 +25,8 @@ taller bed with the same contacts per grain); say so next to the table.
 import argparse
 import math
 import os
-import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from readers import read_log, read_summary  # noqa: E402
+from analysis.readers import read_log, read_summary
 
 RLO, RHO, NU, VIMPACT, SAFETY = 1.0e-3, 14.0, 2.0 / 7.0, 1.0, 0.2
 PAPER_GRAINS, PAPER_WIDTH, SHELL = 100000, 0.40, 12480
@@ -108,7 +105,8 @@ def table(rows, release_cost, pour_cost, release_time):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(prog="python -m analysis.study_cost", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--release-log", required=True)
     p.add_argument("--pour-log", required=True)
     p.add_argument("--pour-summary", help="bed.summary of that pour (default: next to its log)")
