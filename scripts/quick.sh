@@ -31,5 +31,6 @@ rm -f "$out"/snap.*.png
 run -in in.release -var bed "$out" -var scale quick -var E "${RELEASE_E:-1.5e8}" $step \
   -var maxtime "${MAXTIME:-1.0}" -var snapshots yes -var dt_dump 0.04 -log "$out/log.release"
 "$HELESHAW_PYTHON" -m analysis.plot_trajectory "$out/trajectory.dat" -o "$out/trajectory.png"
+"$HELESHAW_PYTHON" -m analysis.plot_snapshots "$out" -o "$out/snapshots.png"
 grep -h "^RELEASE" "$out/release.summary"
-echo "quick scene done: $out/trajectory.dat, $out/trajectory.png, $out/snap.*.png"
+echo "quick scene done: $out/trajectory.dat, $out/trajectory.png, $out/snapshots.png"
