@@ -226,6 +226,12 @@ foreach(bad ${BAD_DECK_VALUES})
   set_tests_properties(deck.bad_${var}_${value}_is_refused PROPERTIES PASS_REGULAR_EXPRESSION "${expect}"
     LABELS fast)
 endforeach()
+add_test(NAME deck.bad_scale_tangential_is_refused
+  COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/tiny -var out ${DECK_OUT}/bad
+          -var scale_tangential maybe -log none
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
+set_tests_properties(deck.bad_scale_tangential_is_refused PROPERTIES FIXTURES_REQUIRED tiny_bed
+  PASS_REGULAR_EXPRESSION "ERROR: scale_tangential must be yes or no, got maybe")
 add_test(NAME deck.release_without_a_bed_says_to_pour_first
   COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/no-such-bed -log none
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
