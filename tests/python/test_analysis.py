@@ -412,3 +412,31 @@ def test_compare_runs_against_a_reference(tmp_path):
         f"{k} a 1 {100 * s:.3f} {s}\n{k} b 2 {300 * s:.3f} {s * 1.5}\n" for k, s in enumerate([0.01, 0.02, 0.03])))
     cps, hi = compare_runs.cpu_per_sim_second(str(samples), ["a", "b"])
     assert abs(cps["a"] - 100) < 1e-6 and abs(cps["b"] - 200) < 1e-6 and abs(hi - 0.03) < 1e-12
+
+
+def test_snapshots_pick_the_first_the_last_and_their_times(tmp_path):
+    # a run directory as in.release -var snapshots yes leaves it: frames every
+    # 1000 steps of dt 1e-5 s (0.01 s) from step 0, and snap.end.png at the
+    # trajectory's last time; each frame a flat grey of its own shade
+    import matplotlib.image as mpimg
+    from analysis import plot_snapshots
+    head = "# lammps 20250204 commit x scale tiny seed 1 mu 0.5 dt 1e-5\n# time penetration horizontal\n"
+    rows = "".join(f"{t:.4f} {t:.4f} 0\n" for t in np.arange(0, 0.0551, 0.001))
+    (tmp_path / "trajectory.dat").write_text(head + rows)
+    for k, step in enumerate(range(0, 6000, 1000)):
+        mpimg.imsave(tmp_path / f"snap.{step:06d}.png", np.full((40, 30), 0.1 * k), cmap="gray", vmin=0, vmax=1)
+    mpimg.imsave(tmp_path / "snap.end.png", np.zeros((40, 30)), cmap="gray", vmin=0, vmax=1)
+    chosen = plot_snapshots.frames(str(tmp_path), 4)
+    assert [os.path.basename(p) for p, _ in chosen] == ["snap.000000.png", "snap.002000.png",
+                                                        "snap.004000.png", "snap.end.png"]
+    assert [round(t, 6) for _, t in chosen] == [0.0, 0.02, 0.04, 0.055]
+    out = tmp_path / "snapshots.png"
+    assert plot_snapshots.main([str(tmp_path), "-o", str(out)]) == 0
+    assert out.exists()
+
+
+def test_snapshots_need_two_frames(tmp_path):
+    from analysis import plot_snapshots
+    (tmp_path / "trajectory.dat").write_text("# lammps 20250204 commit x dt 1e-5\n# time penetration\n0 0\n")
+    with pytest.raises(ValueError, match="fewer than 2 snapshots"):
+        plot_snapshots.frames(str(tmp_path), 4)
