@@ -1,8 +1,8 @@
 """Two releases of the same bed side by side: a run against its reference.
 
-usage: python -m analysis.compare_runs RUN_TRAJECTORY REFERENCE_TRAJECTORY [--samples FILE --names RUN REF]
+usage: python -m analysis.compare_runs RUN_TRAJECTORY REFERENCE_TRAJECTORY [--until T] [--samples FILE --names RUN REF]
 
-Prints, over the time both cover: the NRMSE of the run's z(t) and x(t) against
+Prints, over the time both cover (up to T s with --until): the NRMSE of the run's z(t) and x(t) against
 the reference's (the paper's measure, analysis.published.nrmse: RMSE over the
 common range divided by the reference curve's largest value), the difference
 of the depth and of the largest lateral displacement at the common end time,
@@ -18,12 +18,13 @@ import numpy as np
 from analysis import claims, published, readers
 
 
-def compare(run, ref):
-    t_end = min(run["time"][-1], ref["time"][-1])
+def compare(run, ref, until=None):
+    t_end = min(run["time"][-1], ref["time"][-1], until if until is not None else np.inf)
     out = {"t_end": float(t_end)}
     for col, key in (("penetration", "z"), ("horizontal", "x")):
         m = ref["time"] <= t_end
-        out[f"nrmse_{key}"] = published.nrmse(run["time"], run[col], ref["time"][m], ref[col][m])
+        r = run["time"] <= t_end
+        out[f"nrmse_{key}"] = published.nrmse(run["time"][r], run[col][r], ref["time"][m], ref[col][m])
     at = lambda tr, col: float(np.interp(t_end, tr["time"], tr[col]))
     out["d_depth"] = at(run, "penetration") - at(ref, "penetration")
     xmax = lambda tr: float(np.max(tr["horizontal"][tr["time"] <= t_end]))
@@ -60,12 +61,13 @@ def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m analysis.compare_runs", description=__doc__.splitlines()[0])
     ap.add_argument("run")
     ap.add_argument("reference")
+    ap.add_argument("--until", type=float, default=None, help="compare up to this time (s) only")
     ap.add_argument("--samples")
     ap.add_argument("--names", nargs=2, metavar=("RUN", "REF"))
     a = ap.parse_args(argv)
     try:
         run, ref = readers.read_trajectory(a.run), readers.read_trajectory(a.reference)
-        c = compare(run, ref)
+        c = compare(run, ref, a.until)
         print(f"common time: 0 to {c['t_end']:.4f} s")
         print(f"NRMSE z(t): {c['nrmse_z']:.4f}   NRMSE x(t): {c['nrmse_x']:.4f}")
         print(f"depth at {c['t_end']:.4f} s: reference {1e3 * c['depth_ref']:.3f} mm, "

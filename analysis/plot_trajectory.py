@@ -1,11 +1,13 @@
-"""Plot one release trajectory (trajectory.dat from inputs/in.release).
+"""Plot release trajectories (trajectory.dat from inputs/in.release).
 
-usage: python -m analysis.plot_trajectory TRAJECTORY [-o FIGURE.png]
+usage: python -m analysis.plot_trajectory TRAJECTORY [TRAJECTORY ...] [-o FIGURE.png] [--labels L ...]
 
 Draws the vertical penetration z(t) and the horizontal displacement x(t) away
-from the wall, as in the paper's Fig. XZfit, with the run's provenance header
-as the caption.
+from the wall, as in the paper's Fig. XZfit, with the first run's provenance
+header as the caption; several runs share the axes, with a legend (--labels,
+default the runs' directories).
 """
+import os
 import argparse
 import sys
 import textwrap
@@ -20,21 +22,28 @@ from analysis.readers import read_trajectory  # noqa: E402
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m analysis.plot_trajectory", description=__doc__.splitlines()[0])
-    ap.add_argument("trajectory")
+    ap.add_argument("trajectory", nargs="+")
     ap.add_argument("-o", "--output", default=None)
+    ap.add_argument("--labels", nargs="+", default=None, help="one a trajectory")
     args = ap.parse_args(argv)
-    tr = read_trajectory(args.trajectory)
-    t = tr["time"]
+    if args.labels and len(args.labels) != len(args.trajectory):
+        ap.error(f"--labels: give one a trajectory ({len(args.trajectory)})")
+    labels = args.labels or [os.path.basename(os.path.dirname(os.path.abspath(p))) for p in args.trajectory]
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.6), constrained_layout=True)
-    axes[0].plot(t, 1e3 * tr["penetration"])
+    for path, label in zip(args.trajectory, labels):
+        tr = read_trajectory(path)
+        axes[0].plot(tr["time"], 1e3 * tr["penetration"], label=label)
+        axes[1].plot(tr["time"], 1e3 * tr["horizontal"], label=label)
     axes[0].set_xlabel("t (s)")
     axes[0].set_ylabel("vertical penetration z (mm)")
-    axes[1].plot(t, 1e3 * tr["horizontal"])
     axes[1].set_xlabel("t (s)")
     axes[1].set_ylabel("horizontal displacement x (mm)")
+    if len(args.trajectory) > 1:
+        axes[1].legend(fontsize=7, loc="upper left")
+    tr = read_trajectory(args.trajectory[0])
     prov = " ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in tr.meta.items())
     fig.suptitle("\n".join(textwrap.wrap(prov, 150)), fontsize=6)
-    out = args.output or args.trajectory.rsplit(".", 1)[0] + ".png"
+    out = args.output or args.trajectory[0].rsplit(".", 1)[0] + ".png"
     fig.savefig(out, dpi=120, metadata={"Description": prov})
     print(f"figure: {out}")
     return 0
