@@ -112,14 +112,20 @@ _LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps 
 
 
 def read_log(path):
-    """LAMMPS log -> list of runs: dict(wall, procs, steps, atoms)."""
+    """LAMMPS log -> list of runs: dict(wall, procs, steps, atoms, cpu_use), cpu_use
+    the fraction of the wall time its processes ran (the "% CPU use" line after the
+    loop; None without it): wall x procs x cpu_use is what the run cost on free cores."""
     runs = []
     with open(path) as f:
         for line in f:
             m = _LOOP.match(line)
             if m:
                 runs.append({"wall": float(m.group(1)), "procs": int(m.group(2)),
-                             "steps": int(m.group(3)), "atoms": int(m.group(4))})
+                             "steps": int(m.group(3)), "atoms": int(m.group(4)), "cpu_use": None})
+                continue
+            m = _CPU.match(line)
+            if m and runs and runs[-1]["cpu_use"] is None:
+                runs[-1]["cpu_use"] = float(m.group(1)) / 100.0
     if not runs:
         raise ValueError(f"{path}: no 'Loop time' line: not a LAMMPS log, or no run finished")
     return runs

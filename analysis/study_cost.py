@@ -2,6 +2,15 @@
 
 usage: python -m analysis.study_cost --release-log LOG --pour-log LOG [--pour-summary FILE]
                      [--release-time 1.0] [-o TABLE.md]
+       python -m analysis.study_cost --definition sweeps/X.toml --release-log LOG --pour-log LOG
+                     [--pour-summary FILE]
+
+With --definition: the core-hours of that sweep definition's runs (sweeps.sweep's
+jobs, each pour and release with the deck variables it gets), every value the
+definition leaves open taken from the decks themselves (inputs/material.in,
+scale.in's preset, in.release's maxtime), each release counted up to its maxtime
+(an upper bound: releases end at rest or on the floor before), relaxations not
+counted.
 
 Measured: core-seconds per atom-step of a release (the last run of the release
 log, the release proper) and of a pour (all runs of the pour log, over the
@@ -25,6 +34,7 @@ taller bed with the same contacts per grain); say so next to the table.
 import argparse
 import math
 import os
+import re
 
 from analysis.readers import read_log, read_summary
 
@@ -46,9 +56,15 @@ def timestep_rule(E, e, e_tol=0.02, safety=SAFETY, rlo=RLO, rho=RHO, nu=NU, vimp
     return min(safety * min(t_rayl, t_hertz), e_tol * e * t_hertz / 0.3)
 
 
+def core_seconds(run):
+    """CPU seconds of a run loop: wall x procs x its CPU use (all of it if the log does not say)."""
+    use = run.get("cpu_use")
+    return run["wall"] * run["procs"] * (1.0 if use is None else use)
+
+
 def per_atom_step(runs):
     """core-seconds per atom-step over the given runs."""
-    core_s = sum(r["wall"] * r["procs"] for r in runs)
+    core_s = sum(core_seconds(r) for r in runs)
     atom_steps = sum(r["steps"] * r["atoms"] for r in runs)
     if atom_steps == 0:
         raise ValueError("no steps in the runs")
@@ -104,6 +120,65 @@ def table(rows, release_cost, pour_cost, release_time):
     return "\n".join(out)
 
 
+INPUTS = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "inputs")
+_INDEX = re.compile(r'^\s*"?variable\s+(\w+)\s+index\s+([-+0-9.eE]+)\b')
+_PRESET = re.compile(r'"\$\{scale\} == (\w+)"')
+
+
+def _number(text):
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def deck_values(inputs=INPUTS):
+    """The decks' numeric defaults (material.in, in.release's maxtime) and each
+    scale preset's values (scale.in's if/elif blocks): {"": defaults, preset: values}."""
+    out = {"": {}}
+    for name in ("material.in", "in.release"):
+        with open(os.path.join(inputs, name)) as f:
+            for line in f:
+                m = _INDEX.match(line)
+                if m and _number(m.group(2)) is not None and (name == "material.in" or m.group(1) == "maxtime"):
+                    out[""].setdefault(m.group(1), _number(m.group(2)))
+    preset = None
+    with open(os.path.join(inputs, "scale.in")) as f:
+        for line in f:
+            m = _PRESET.search(line)
+            if m:
+                preset = m.group(1)
+                out[preset] = {}
+                continue
+            if preset and line.lstrip().startswith("else"):
+                preset = None
+            m = _INDEX.match(line)
+            if preset and m and _number(m.group(2)) is not None:
+                out[preset][m.group(1)] = _number(m.group(2))
+    return out
+
+
+def definition_cost(path, release_cost, pour_cost, pour_time, pour_grains, pour_width, inputs=INPUTS):
+    """Core-hours of a sweep definition's pours and releases: (pour_h, release_h, runs)."""
+    from sweeps import sweep    # the definition's meaning is the sweep runner's
+    values = deck_values(inputs)
+    pour_h = release_h = 0.0
+    jobs = sweep.jobs(sweep.load_definition(path))
+    for job in jobs:
+        for kind, deck_vars in (("pour", job.pour), ("release", job.release)):
+            if deck_vars is None:
+                continue
+            v = {**values[""], **values[deck_vars.get("scale", "quick")],
+                 **{k: x for k, x in deck_vars.items() if isinstance(x, (int, float))}}
+            dt = timestep_rule(v["E"], v["e"], v["e_tol"], v["safety"], v["rlo"], v["rho"], v["nu"], v["vimpact"])
+            if kind == "pour":    # the measured pour's time, scaled by the bed height (N / width)
+                t = pour_time * (v["N"] / v["width"]) / (pour_grains / pour_width)
+                pour_h += t / dt * v["N"] * pour_cost / 3600.0
+            else:
+                release_h += v["maxtime"] / dt * (v["N"] + SHELL) * release_cost / 3600.0
+    return pour_h, release_h, sum(j.release is not None for j in jobs)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m analysis.study_cost", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -112,14 +187,22 @@ def main(argv=None):
     p.add_argument("--pour-summary", help="bed.summary of that pour (default: next to its log)")
     p.add_argument("--release-time", type=float, default=1.0)
     p.add_argument("-o", "--out")
+    p.add_argument("--definition", help="a sweep definition (TOML): print its cost in core-hours")
     a = p.parse_args(argv)
     release_cost = per_atom_step(read_log(a.release_log)[-1:])
     pour_runs = read_log(a.pour_log)
     final_atoms = pour_runs[-1]["atoms"]
-    pour_cost = (sum(r["wall"] * r["procs"] for r in pour_runs)
+    pour_cost = (sum(core_seconds(r) for r in pour_runs)
                  / (sum(r["steps"] for r in pour_runs) * final_atoms))
     summary = read_summary(a.pour_summary or os.path.join(os.path.dirname(a.pour_log), "bed.summary"))
     pour_time = sum(r["steps"] for r in pour_runs) * summary["dt"]
+    if a.definition:
+        pour_h, release_h, n = definition_cost(a.definition, release_cost, pour_cost, pour_time,
+                                               summary["N"], summary["width"])
+        print(f"{a.definition}: {n} releases, about {pour_h + release_h:.3g} core-hours "
+              f"(pours {pour_h:.3g}, releases {release_h:.3g}, each up to its maxtime; "
+              f"measured {release_cost:.3g} and {pour_cost:.3g} core-s per atom-step)")
+        return 0
     rows = study(release_cost, pour_cost, pour_time, summary["N"], summary["width"], a.release_time, PRESETS)
     text = table(rows, release_cost, pour_cost, a.release_time)
     print(text)

@@ -228,7 +228,15 @@ def test_trajectory_reader_keeps_the_resumed_rows(tmp_path):
 
 def test_log_reader(tmp_path):
     p = write(tmp_path, "log", "Loop time of 12.5 on 2 procs for 1000 steps with 8000 atoms\n")
-    assert readers.read_log(p) == [{"wall": 12.5, "procs": 2, "steps": 1000, "atoms": 8000}]
+    assert readers.read_log(p) == [{"wall": 12.5, "procs": 2, "steps": 1000, "atoms": 8000, "cpu_use": None}]
+    # the CPU use LAMMPS prints after a loop belongs to that loop (a paused or shared run
+    # has wall time its processes did not run)
+    p = write(tmp_path, "log2", "Loop time of 0 on 2 procs for 0 steps with 10 atoms\n"
+              "Loop time of 100 on 2 procs for 1000 steps with 8000 atoms\n\n"
+              "40.5% CPU use with 2 MPI tasks x no OpenMP threads\n")
+    runs = readers.read_log(p)
+    assert [r["cpu_use"] for r in runs] == [None, 0.405]
+    assert study_cost.core_seconds(runs[1]) == pytest.approx(81.0)
     with pytest.raises(ValueError, match="Loop time"):
         readers.read_log(write(tmp_path, "notlog", "hello\n"))
 
@@ -440,3 +448,26 @@ def test_snapshots_need_two_frames(tmp_path):
     (tmp_path / "trajectory.dat").write_text("# lammps 20250204 commit x dt 1e-5\n# time penetration\n0 0\n")
     with pytest.raises(ValueError, match="fewer than 2 snapshots"):
         plot_snapshots.frames(str(tmp_path), 4)
+
+
+def test_deck_values_are_the_decks_presets():
+    # scale.in's header says: tiny 600 grains in 0.09 m at 5 MPa, quick 8000 in 0.15 m at
+    # 50 MPa, paper 1e5 in 0.40 m at 5 GPa; material.in's defaults, in.release's maxtime
+    v = study_cost.deck_values()
+    assert (v["tiny"]["N"], v["tiny"]["width"], v["tiny"]["E"]) == (600, 0.09, 5e6)
+    assert (v["quick"]["N"], v["quick"]["width"], v["quick"]["E"]) == (8000, 0.15, 5e7)
+    assert (v["paper"]["N"], v["paper"]["width"], v["paper"]["E"]) == (100000, 0.40, 5e9)
+    assert (v[""]["E"], v[""]["e"], v[""]["e_tol"], v[""]["safety"], v[""]["maxtime"]) == (5e9, 0.1, 0.02, 0.2, 1.0)
+
+
+def test_definition_cost_counts_each_run_at_its_own_step(tmp_path):
+    # two releases at the tiny scale (E 5e6, e_tol 0.15), one at E 5e8 given by the
+    # definition: each costs maxtime / dt x atoms x the per-atom-step cost
+    d = tmp_path / "t.toml"
+    d.write_text('name = "t"\nscale = "tiny"\nseeds = [1]\n[vary]\nE = [5e6, 5e8]\n[release]\nmaxtime = 0.5\n')
+    pour_h, release_h, n = study_cost.definition_cost(str(d), 1e-7, 2e-7, 0.1, 600, 0.09)
+    dt = [study_cost.timestep_rule(E, 0.1, 0.15, 0.2) for E in (5e6, 5e8)]
+    assert n == 2
+    assert release_h == pytest.approx(sum(0.5 / t * (600 + study_cost.SHELL) * 1e-7 / 3600 for t in dt))
+    # the pour's time is the measured one (same bed height here): 0.1 s at each run's step
+    assert pour_h == pytest.approx(sum(0.1 / t * 600 * 2e-7 / 3600 for t in dt))
