@@ -30,8 +30,8 @@ def main(argv=None):
         ap.error(f"--labels: give one a trajectory ({len(args.trajectory)})")
     labels = args.labels or [os.path.basename(os.path.dirname(os.path.abspath(p))) for p in args.trajectory]
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.6), constrained_layout=True)
-    for path, label in zip(args.trajectory, labels):
-        tr = read_trajectory(path)
+    runs = [read_trajectory(path) for path in args.trajectory]
+    for tr, label in zip(runs, labels):
         axes[0].plot(tr["time"], 1e3 * tr["penetration"], label=label)
         axes[1].plot(tr["time"], 1e3 * tr["horizontal"], label=label)
     axes[0].set_xlabel("t (s)")
@@ -40,8 +40,7 @@ def main(argv=None):
     axes[1].set_ylabel("horizontal displacement x (mm)")
     if len(args.trajectory) > 1:
         axes[1].legend(fontsize=7, loc="upper left")
-    tr = read_trajectory(args.trajectory[0])
-    prov = " ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in tr.meta.items())
+    prov = " ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in runs[0].meta.items())
     fig.suptitle("\n".join(textwrap.wrap(prov, 150)), fontsize=6)
     out = args.output or args.trajectory[0].rsplit(".", 1)[0] + ".png"
     fig.savefig(out, dpi=120, metadata={"Description": prov})

@@ -157,8 +157,7 @@ void FixDemGuard::find_energy_terms()
   walls_uncounted = 0;
   for (auto *f : modify->get_fix_by_style("^wall/cell$")) {
     auto *w = dynamic_cast<FixWallCell *>(f);
-    double unused;
-    if (w && w->elastic_energy(0, unused))
+    if (w && w->has_elastic_energy())
       cell_walls.push_back(w);
     else
       walls_uncounted++;
@@ -273,11 +272,7 @@ void FixDemGuard::check_energy(double elastic_pairs)
       }
     }
   local[0] += elastic_pairs;
-  for (auto *w : cell_walls) {
-    double walls = 0.0;
-    w->elastic_energy(groupbit, walls);
-    local[0] += walls;
-  }
+  for (auto *w : cell_walls) local[0] += w->elastic_energy(groupbit);
   double all[3];
   MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_SUM, world);
   MPI_Allreduce(&rmax, &all[2], 1, MPI_DOUBLE, MPI_MAX, world);

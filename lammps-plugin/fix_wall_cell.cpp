@@ -298,10 +298,10 @@ void FixWallCell::choose_path()
    energy created. Sleeping atoms count: their overlaps hold energy too.
 ------------------------------------------------------------------------- */
 
-bool FixWallCell::elastic_energy(int bits, double &energy) const
+double FixWallCell::elastic_energy(int bits) const
 {
-  energy = 0.0;
-  if (!is_law) return false;
+  double energy = 0.0;
+  if (!is_law) return energy;
   double **x = atom->x;
   double *radius = atom->radius;
   int *mask = atom->mask;
@@ -312,7 +312,7 @@ bool FixWallCell::elastic_energy(int bits, double &energy) const
       if (delta > 0.0) energy += HertzMindlinLaw::elastic_energy(law.kn, delta, radius[i]);
     }
   }
-  return true;
+  return energy;
 }
 
 /* ----------------------------------------------------------------------

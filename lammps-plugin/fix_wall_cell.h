@@ -59,9 +59,11 @@ class FixWallCell : public Fix {
   double plane_position(int dim, int side) const;
   // scale_history: multiply the tangential history of every wall contact by s; the contacts scaled
   bigint scale_tangential_history(double s);
-  // fix dem/guard: the elastic normal energy of this rank's atoms of a group
-  // in contact with the planes; false if the walls' model is not the law
-  bool elastic_energy(int groupbit, double &energy) const;
+  // fix dem/guard: whether the walls' model is the law (else no energy is
+  // known), and the elastic normal energy of this rank's atoms of a group in
+  // contact with the planes
+  bool has_elastic_energy() const { return is_law != 0; }
+  double elastic_energy(int groupbit) const;
 
  private:
   Granular_NS::GranularModel *model;
