@@ -343,6 +343,7 @@ def test_report_renders_every_figure_with_provenance(tmp_path):
         for ext in ("png", "pdf", "caption.txt"):
             f = os.path.join(out, f"{name}.{ext}")
             assert os.path.getsize(f) > 0, f
+        assert_fills(os.path.join(out, f"{name}.png"))
     assert "commit abc123" in open(os.path.join(out, "curves.caption.txt")).read()
     # two panels side by side: 10 x 4 inches at 130 dpi, ink in both halves
     import matplotlib.image as mpimg
@@ -471,3 +472,18 @@ def test_definition_cost_counts_each_run_at_its_own_step(tmp_path):
     assert release_h == pytest.approx(sum(0.5 / t * (600 + study_cost.SHELL) * 1e-7 / 3600 for t in dt))
     # the pour's time is the measured one (same bed height here): 0.1 s at each run's step
     assert pour_h == pytest.approx(sum(0.1 / t * 600 * 2e-7 / 3600 for t in dt))
+
+
+def test_trajectory_and_force_figures_fill_their_image(tmp_path):
+    # the main job's figure and the forces figure, on constructed releases
+    from analysis import plot_forces, plot_trajectory
+    paths = []
+    for k, mu in enumerate((0.5, 0.9)):
+        p = fake_run(tmp_path, mu, 1, 0.05 + 0.01 * k)["trajectory"]
+        paths.append(p)
+    out = str(tmp_path / "trajectory.png")
+    assert plot_trajectory.main(paths + ["-o", out]) == 0
+    assert_fills(out)
+    out = str(tmp_path / "forces.png")
+    assert plot_forces.main(paths + ["-o", out]) == 0
+    assert_fills(out)
