@@ -9,10 +9,16 @@ many runs go at once, the bed policy and the parameter lists ([vary]); the
 product of the [vary] lists and the seeds gives the runs, DIR/NAME/RUN
 (DIR: --out, default results/; NAME: the definition's name).
 
+Scenes ([[scene]], optional): parameters that change together, such as a cell
+width and the grain count that keeps the bed's depth; each scene is a table
+of them, and every scene takes the whole product of [vary] and seeds. A
+scene's values go to its pours and releases alike.
+
 Bed policy: "per_run" (default) pours a bed for every seed and parameter set
 (friction changes the packing), in the run's own directory; "per_seed" pours
-one bed per seed with the default parameters (DIR/NAME/beds/seedS) and the
-release switches them and relaxes the bed first (cheaper; in.release's relax).
+one bed per seed (and scene) with the default parameters
+(DIR/NAME/beds/seedS, or beds/SCENE_seedS) and the release switches them and
+relaxes the bed first (cheaper; in.release's relax).
 
 The runs go through sweeps.runner: its scheduling, resume, manifest
 (DIR/NAME/manifest.json) and Slurm script. Exit status 0 only if all runs
@@ -51,15 +57,22 @@ def load_definition(path):
     if not isinstance(vary, dict) or not vary:
         raise DefinitionError(f"{path}: [vary] must list at least one parameter")
     for key, values in vary.items():
-        if key not in PARAMETERS:
-            raise DefinitionError(f"{path}: unknown parameter {key!r} in [vary]; "
-                                  f"allowed: {', '.join(PARAMETERS)}")
         if not isinstance(values, list) or not values:
             raise DefinitionError(f"{path}: [vary] {key} must be a non-empty list")
-        lo, hi = PARAMETERS[key]
         for v in values:
-            if not isinstance(v, (int, float)) or isinstance(v, bool) or not lo <= v <= hi:
-                raise DefinitionError(f"{path}: [vary] {key} = {v!r} is not a number in [{lo:g}, {hi:g}]")
+            check_parameter(path, "[vary]", key, v)
+    scenes = d.get("scene")
+    if scenes is None:
+        scenes = [{}]    # one scene: the preset's
+    elif not isinstance(scenes, list) or not scenes or not all(isinstance(c, dict) and c for c in scenes):
+        raise DefinitionError(f"{path}: [[scene]] must be tables of parameters, at least one each")
+    for c in scenes:
+        for key, v in c.items():
+            check_parameter(path, "[[scene]]", key, v)
+            if key in vary:
+                raise DefinitionError(f"{path}: {key} is in both [[scene]] and [vary]: give it in one")
+    if len({scene_tag(c) for c in scenes}) < len(scenes):
+        raise DefinitionError(f"{path}: two [[scene]] tables are the same")
     tables = {}
     for t in ("fixed", "pour", "release"):
         tables[t] = d.get(t, {})
@@ -75,23 +88,40 @@ def load_definition(path):
     policy = d.get("bed_policy", "per_run")
     if policy not in POLICIES:
         raise DefinitionError(f"{path}: bed_policy must be one of {', '.join(POLICIES)}, got {policy!r}")
-    return {"name": name, "scale": scale, "seeds": seeds, "vary": vary, **tables,
+    return {"name": name, "scale": scale, "seeds": seeds, "vary": vary, "scenes": scenes, **tables,
             "ranks": ranks, "parallel": parallel, "bed_policy": policy, "path": os.path.abspath(path)}
+
+
+def check_parameter(path, where, key, v):
+    if key not in PARAMETERS:
+        raise DefinitionError(f"{path}: unknown parameter {key!r} in {where}; allowed: {', '.join(PARAMETERS)}")
+    lo, hi = PARAMETERS[key]
+    if not isinstance(v, (int, float)) or isinstance(v, bool) or not lo <= v <= hi:
+        raise DefinitionError(f"{path}: {where} {key} = {v!r} is not a number in [{lo:g}, {hi:g}]")
 
 
 def fmt(v):
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
+def scene_tag(params):
+    return "_".join(f"{k}{fmt(v)}" for k, v in params.items())
+
+
 def expand(defn):
     keys = list(defn["vary"])
     runs = []
-    for combo in itertools.product(*(defn["vary"][k] for k in keys)):
-        params = dict(zip(keys, combo))
-        for seed in defn["seeds"]:
-            rid = "_".join(f"{k}{fmt(v)}" for k, v in params.items()) + f"_seed{seed}"
-            runs.append({"id": rid, "params": params, "seed": seed})
+    for scene in defn.get("scenes", [{}]):
+        for combo in itertools.product(*(defn["vary"][k] for k in keys)):
+            params = {**scene, **dict(zip(keys, combo))}
+            for seed in defn["seeds"]:
+                runs.append({"id": f"{scene_tag(params)}_seed{seed}", "params": params,
+                             "scene": scene, "seed": seed})
     return runs
+
+
+def bed_id(scene, seed):
+    return f"beds/{scene_tag(scene) + '_' if scene else ''}seed{seed}"
 
 
 def jobs(defn):
@@ -100,12 +130,13 @@ def jobs(defn):
     out = []
     shared = defn["bed_policy"] == "per_seed"
     if shared:
-        out = [Job(id=f"beds/seed{s}", pour={"scale": defn["scale"], "seed": s, **defn["fixed"], **defn["pour"]},
-                   fields={"seed": s}) for s in defn["seeds"]]
+        out = [Job(id=bed_id(c, s), pour={"scale": defn["scale"], "seed": s, **defn["fixed"], **defn["pour"], **c},
+                   fields={"seed": s, **({"scene": c} if c else {})})
+               for c in defn.get("scenes", [{}]) for s in defn["seeds"]]
     for run in expand(defn):
         params, seed = run["params"], run["seed"]
         pour = None if shared else {"scale": defn["scale"], "seed": seed, **defn["fixed"], **defn["pour"], **params}
-        out.append(Job(id=run["id"], pour=pour, bed=f"beds/seed{seed}" if shared else None,
+        out.append(Job(id=run["id"], pour=pour, bed=bed_id(run["scene"], seed) if shared else None,
                        release={"scale": defn["scale"], **defn["fixed"], **defn["release"], **params},
                        fields={"params": params, "seed": seed}))
     return out

@@ -138,6 +138,10 @@ def test_failed_run_is_recorded_and_the_exit_status_says_so(tmp_path):
     (TINY.replace("mu = [0.1, 0.5]", "e = [1.5]"), "is not a number in"),
     (TINY.replace("seeds = [1, 2]", "seeds = []"), "seeds must be"),
     (TINY.replace('scale = "tiny"', 'scale = "huge"'), "scale must be one of"),
+    (TINY + "[[scene]]\nmu = 0.3\n", "mu is in both [[scene]] and [vary]"),
+    (TINY + "[[scene]]\nwidth = 0.01\n", "[[scene]] width = 0.01 is not a number in"),
+    (TINY + "[[scene]]\ncell = 2\n", "unknown parameter 'cell' in [[scene]]"),
+    (TINY + "[[scene]]\nwidth = 0.1\n[[scene]]\nwidth = 0.1\n", "two [[scene]] tables are the same"),
 ])
 def test_bad_definitions_are_refused_before_anything_runs(tmp_path, text, msg):
     p = tmp_path / "bad.toml"
@@ -156,6 +160,25 @@ def test_dry_run_lists_every_run_and_runs_nothing(definition, tmp_path):
     assert "4 runs, 0 done, 4 to run" in r.stdout
     assert r.stdout.count("in.release") == 4
     assert not list((out / "tiny").glob("*.partial"))
+
+
+def test_scenes_change_parameters_together_and_have_beds_of_their_own(tmp_path):
+    # two cells, each with the grain count that keeps the bed's depth: every
+    # scene takes every mu, and with per_seed each scene pours its own bed
+    p = tmp_path / "tiny.toml"
+    p.write_text(TINY.replace("seeds = [1, 2]", "seeds = [1]").replace("ranks = 1", "ranks = 1\nbed_policy = \"per_seed\"")
+                 + "[[scene]]\nwidth = 0.09\nN = 600\n[[scene]]\nwidth = 0.12\nN = 800\n")
+    r = sweep(str(p), str(tmp_path / "out"), "--dry-run")
+    assert r.returncode == 0, r.stderr
+    assert "4 runs, 0 done, 4 to run, 2 beds to pour" in r.stdout
+    lines = {line.split(":")[0].strip(): line for line in r.stdout.splitlines() if line.startswith("  ")}
+    assert set(lines) == {"beds/width0.09_N600_seed1", "beds/width0.12_N800_seed1",
+                          "width0.09_N600_mu0.1_seed1", "width0.09_N600_mu0.5_seed1",
+                          "width0.12_N800_mu0.1_seed1", "width0.12_N800_mu0.5_seed1"}
+    assert "'width' '0.12' '-var' 'N' '800'" in lines["beds/width0.12_N800_seed1"]
+    release = lines["width0.12_N800_mu0.5_seed1"]
+    assert "'width' '0.12'" in release and "'mu' '0.5'" in release
+    assert "beds/width0.12_N800_seed1'" in release
 
 
 def test_slurm_script(definition, tmp_path):
@@ -304,3 +327,14 @@ def test_job_array_tasks_keep_each_others_records(tmp_path):
     assert [r["status"] for r in manifest(out)["runs"]] == ["done", "running"]
     assert long.wait(timeout=600) == 0
     assert [r["status"] for r in manifest(out)["runs"]] == ["done", "done"]
+
+
+@pytest.mark.parametrize("name", ["fric", "young", "rest", "paper_fric", "paper_fric_plates", "paper_geometry"])
+def test_every_definition_loads_and_its_header_gives_its_cost(name):
+    # the definitions users run: valid for the runner, and each says what it costs
+    from sweeps import sweep as sweep_module
+    path = os.path.join(ROOT, "sweeps", f"{name}.toml")
+    defn = sweep_module.load_definition(path)
+    assert sweep_module.jobs(defn)
+    header = "".join(line for line in open(path) if line.startswith("#"))
+    assert "core-hours" in header and "Cost:" in header
