@@ -5,7 +5,7 @@ import os
 import numpy as np
 import pytest
 
-from analysis import averaging, claims, published, readers, study_cost
+from analysis import averaging, claims, published, readers, scene_choice, study_cost
 
 HERE = os.path.dirname(__file__)
 
@@ -487,3 +487,54 @@ def test_trajectory_and_force_figures_fill_their_image(tmp_path):
     out = str(tmp_path / "forces.png")
     assert plot_forces.main(paths + ["-o", out]) == 0
     assert_fills(out)
+
+
+# --- the scene that stands in for the paper-sized one --------------------------
+
+def scene(label, depths, xmaxs, cost_s, ended="rest"):
+    return {"label": label, "cost_s": cost_s,
+            "records": [{"depth": d, "xmax": x, "ended": ended, "floor": False} for d, x in zip(depths, xmaxs)]}
+
+
+def test_scene_choice_takes_the_cheapest_scene_within_the_seed_scatter():
+    # seeds scatter by about 5 mm in depth and 3 mm laterally in every scene
+    ref = scene("paper", [0.134, 0.140, 0.128], [0.044, 0.047, 0.041], 16000)
+    half = scene("half depth", [0.136, 0.131, 0.141], [0.045, 0.042, 0.048], 5500)     # within
+    narrow = scene("narrow", [0.170, 0.176, 0.165], [0.030, 0.033, 0.028], 9000)       # 36 mm deeper
+    rows, scatter, choice = scene_choice.compare(ref, [narrow, half])
+    assert scatter["depth"][1] == 6                       # 3 scenes x (3 seeds - 1)
+    assert {r["label"]: r["verdict"] for r in rows} == {"narrow": "differs", "half depth": "agrees"}
+    assert choice == "half depth"
+    # the cheapest scene differs: the next cheapest that agrees
+    shallow = scene("shallow", [0.180, 0.185, 0.176], [0.060, 0.062, 0.057], 3000)
+    assert scene_choice.compare(ref, [shallow, half, narrow])[2] == "half depth"
+    # nothing cheaper agrees: the reference itself
+    assert scene_choice.compare(ref, [narrow])[2] == "paper"
+
+
+def test_scene_choice_is_undecided_without_scatter_or_with_a_cut_run():
+    # one seed each: no scatter measured, however close the values
+    ref = scene("paper", [0.134], [0.044], 16000)
+    half = scene("half depth", [0.1341], [0.0441], 5500)
+    rows, scatter, choice = scene_choice.compare(ref, [half])
+    assert scatter["depth"] == (pytest.approx(np.nan, nan_ok=True), 0)
+    assert rows[0]["verdict"] == "undecided" and choice is None
+    # a cut run has no final depth: the scene is undecided even where its finished seeds agree
+    ref = scene("paper", [0.134, 0.140], [0.044, 0.047], 16000)
+    half = scene("half depth", [0.136, 0.137], [0.045, 0.046], 5500)
+    half["records"].append({"depth": 0.05, "xmax": 0.01, "ended": "cut", "floor": False})
+    rows, _, choice = scene_choice.compare(ref, [half])
+    assert rows[0]["verdict"] == "undecided" and rows[0]["cut"] == 1 and choice is None
+    text = scene_choice.format_report(ref, [half], *scene_choice.compare(ref, [half]))
+    assert "1 runs cut" in text and "choice: undecided" in text
+
+
+def test_scene_choice_cost_reads_every_log_of_the_run_and_its_bed(tmp_path):
+    run, bed = tmp_path / "run", tmp_path / "bed"
+    run.mkdir(), bed.mkdir()
+    loop = "Loop time of {} on 2 procs for 10 steps with 5 atoms\n50.0% CPU use with 2 MPI tasks\n"
+    (run / "log.release.excerpt").write_text(loop.format(100))
+    (run / "log.release.part1.excerpt").write_text(loop.format(40))
+    (bed / "log.pour.excerpt").write_text(loop.format(60))
+    (run / "trajectory.dat").write_text("not a log\n")
+    assert scene_choice.run_cost_s(str(run), str(bed)) == pytest.approx((100 + 40 + 60) * 2 * 0.5)
