@@ -130,7 +130,10 @@ def format_report(reference, candidates, rows, scatter, choice):
         parts = []
         for key, name in KEYS:
             d, b = row["diffs"][key]
-            parts.append(f"{name} {d * mm:+.1f} mm" + (f" (bound {b * mm:.1f})" if np.isfinite(b) else ""))
+            if not np.isfinite(d):
+                parts.append(f"{name} -")
+            else:
+                parts.append(f"{name} {d * mm:+.1f} mm" + (f" (bound {b * mm:.1f})" if np.isfinite(b) else ""))
         out.append(f"  {row['label']}: {'; '.join(parts)}; cost {row['cost_s'] / reference['cost_s']:.2f}x: "
                    f"{row['verdict']}" + (f" ({row['cut']} runs cut)" if row["cut"] else ""))
     out.append("")
