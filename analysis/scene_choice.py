@@ -8,7 +8,8 @@ trajectory.dat; BED: the folder of the bed it was released from). For each scene
 the final depth and largest lateral displacement (claims.record_of, so only runs at
 rest or on the floor have final values), their mean over seeds, and the measured
 cost of one seed, the CPU seconds of every LAMMPS log in RUN and BED (log.* files
-and their excerpts: readers.read_cpu_seconds).
+and their excerpts: readers.read_cpu_seconds), or of RUN's sampler file
+(samples.txt) where a run cut off and resumed left a log without its last loop.
 
 A scene agrees with the reference when both differences of the means are within
 2 standard errors of a difference (about 95 %, the rule analysis.claims uses),
@@ -36,12 +37,33 @@ def cut_runs(records):
     return sum(1 for r in records if r["ended"] == "cut")
 
 
+def sampled_cpu_s(path):
+    """CPU seconds in a sampler file (lines: unix_time run nproc cpu_s sim_time, cpu_s
+    the processes' own total so far): the sum of each process lifetime's last sample, a
+    drop of cpu_s starting a new lifetime (a resumed run)."""
+    total, last = 0.0, 0.0
+    with open(path) as f:
+        for line in f:
+            w = line.split()
+            if len(w) < 4:
+                continue
+            cpu = float(w[3])
+            if cpu < last:
+                total += last
+            last = cpu
+    return total + last
+
+
 def run_cost_s(run_dir, bed_dir=None):
-    """CPU seconds of the LAMMPS logs (log.*) of a release folder and its bed's."""
+    """CPU seconds of a release folder and its bed's: their LAMMPS logs (log.*), or for
+    the release its sampler file (samples.txt) where that holds more (a log cut off
+    mid-run has no 'Loop time' line for the part it ran)."""
     total = 0.0
     for d in (run_dir, bed_dir):
         if d:
-            total += sum(readers.read_cpu_seconds(p) for p in sorted(glob.glob(os.path.join(d, "log.*"))))
+            logs = sum(readers.read_cpu_seconds(p) for p in sorted(glob.glob(os.path.join(d, "log.*"))))
+            samples = os.path.join(d, "samples.txt")
+            total += max(logs, sampled_cpu_s(samples)) if d == run_dir and os.path.exists(samples) else logs
     return total
 
 

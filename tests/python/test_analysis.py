@@ -538,3 +538,9 @@ def test_scene_choice_cost_reads_every_log_of_the_run_and_its_bed(tmp_path):
     (bed / "log.pour.excerpt").write_text(loop.format(60))
     (run / "trajectory.dat").write_text("not a log\n")
     assert scene_choice.run_cost_s(str(run), str(bed)) == pytest.approx((100 + 40 + 60) * 2 * 0.5)
+    # a release cut off and resumed: its first log has no loop line; the sampler saw
+    # 300 CPU s in the first process's life and 90 in the second's
+    (run / "samples.txt").write_text("1 run 2 100.0 0.1\n2 run 2 300.0 0.2\n3 run 2 30.0 0.25\n"
+                                     "4 run 2 90.0 0.3\n")
+    assert scene_choice.sampled_cpu_s(str(run / "samples.txt")) == pytest.approx(390.0)
+    assert scene_choice.run_cost_s(str(run), str(bed)) == pytest.approx(390.0 + 60.0)
