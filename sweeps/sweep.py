@@ -36,7 +36,7 @@ PARAMETERS = {
     "mu": (0.0, 10.0), "E": (1e3, 1e13), "e": (0.01, 1.0), "nu": (-1.0, 0.5),
     "rho": (1e-3, 1e5), "N": (1, 1e8), "width": (0.08, 10.0), "gap": (0.053, 1.0),
 }
-SCALES = ("tiny", "quick", "small", "paper")
+SCALES = ("tiny", "quick", "small", "paper", "study")
 POLICIES = ("per_run", "per_seed")
 
 

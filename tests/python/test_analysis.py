@@ -453,11 +453,13 @@ def test_snapshots_need_two_frames(tmp_path):
 
 def test_deck_values_are_the_decks_presets():
     # scale.in's header says: tiny 600 grains in 0.09 m at 5 MPa, quick 8000 in 0.15 m at
-    # 50 MPa, paper 1e5 in 0.40 m at 5 GPa; material.in's defaults, in.release's maxtime
+    # 50 MPa, paper 1e5 in 0.40 m at 5 GPa, study 1e5 in 0.40 m at 10 MPa; material.in's defaults, in.release's maxtime
     v = study_cost.deck_values()
     assert (v["tiny"]["N"], v["tiny"]["width"], v["tiny"]["E"]) == (600, 0.09, 5e6)
     assert (v["quick"]["N"], v["quick"]["width"], v["quick"]["E"]) == (8000, 0.15, 5e7)
     assert (v["paper"]["N"], v["paper"]["width"], v["paper"]["E"]) == (100000, 0.40, 5e9)
+    # study: the paper's cell at the paper-sized releases' E (doc/scene.md, "The study scene")
+    assert (v["study"]["N"], v["study"]["width"], v["study"]["E"], v["study"]["overlap_max"]) == (100000, 0.40, 1e7, 0.8)
     assert (v[""]["E"], v[""]["e"], v[""]["e_tol"], v[""]["safety"], v[""]["maxtime"]) == (5e9, 0.1, 0.02, 0.2, 1.0)
 
 

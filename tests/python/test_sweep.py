@@ -321,10 +321,18 @@ def test_job_array_tasks_keep_each_others_records(tmp_path):
         except (OSError, ValueError, KeyError, IndexError):
             pass
         time.sleep(0.05)
-    short = sweep(str(p), out, "--only", "0")
-    assert short.returncode == 0, short.stdout + short.stderr
-    assert long.poll() is None, "the 1200-grain run ended before the 200-grain one: no overlap to test"
-    assert [r["status"] for r in manifest(out)["runs"]] == ["done", "running"]
+    # hold the long task (its whole process group) while the short one runs from start
+    # to end, so that the two overlap however busy the machine is; the half second
+    # lets it release the manifest's lock, held only while a record is written
+    time.sleep(0.5)
+    os.killpg(long.pid, signal.SIGSTOP)
+    try:
+        short = sweep(str(p), out, "--only", "0", timeout=600)
+        assert short.returncode == 0, short.stdout + short.stderr
+        assert long.poll() is None
+        assert [r["status"] for r in manifest(out)["runs"]] == ["done", "running"]
+    finally:
+        os.killpg(long.pid, signal.SIGCONT)
     assert long.wait(timeout=600) == 0
     assert [r["status"] for r in manifest(out)["runs"]] == ["done", "done"]
 
