@@ -38,13 +38,14 @@ def record_of(tr):
             "angle": float(tr["angle"][-1]), "floor": floor, "ended": ended}
 
 
-def _cut(records):
+def cut_runs(records):
+    """How many runs ended neither at rest nor on the floor."""
     return sum(1 for r in records if r.get("ended", "rest") == "cut")
 
 
 def _undecided_by_cut(claim, groups):
     """The 'undecided' row for a claim whose records include cut runs, else None."""
-    n = sum(_cut(rs) for rs in groups)
+    n = sum(cut_runs(rs) for rs in groups)
     if n == 0:
         return None
     total = sum(len(rs) for rs in groups)
@@ -83,19 +84,19 @@ def floor_reached(mu):
     if not low and not high:
         return (claim, "missing mu values", "undecided")
     # one side alone can refute the claim, not confirm it
-    decided = [rs for rs in (low, high) if rs and not _cut(rs)]
+    decided = [rs for rs in (low, high) if rs and not cut_runs(rs)]
     if not decided:
         return _undecided_by_cut(claim, [low, high])
     parts, refuted = [], False
-    if low and not _cut(low):
+    if low and not cut_runs(low):
         fl = _frac_floor(low)
         parts.append(f"floor reached in {fl:.0%} of runs with mu <= 0.1")
         refuted |= fl <= 0.2
-    if high and not _cut(high):
+    if high and not cut_runs(high):
         fh = _frac_floor(high)
         parts.append(f"{fh:.0%} with mu >= 0.25")
         refuted |= fh >= 0.8
-    cut = _cut(low) + _cut(high)
+    cut = cut_runs(low) + cut_runs(high)
     missing = [name for name, rs in (("mu <= 0.1", low), ("mu >= 0.25", high)) if not rs]
     if cut:
         parts.append(f"{cut} runs cut off (neither at rest nor on the floor)")

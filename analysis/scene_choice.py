@@ -32,11 +32,6 @@ from analysis import claims, readers
 KEYS = (("depth", "final depth"), ("xmax", "largest lateral displacement"))
 
 
-def cut_runs(records):
-    """How many runs ended neither at rest nor on the floor."""
-    return sum(1 for r in records if r["ended"] == "cut")
-
-
 def sampled_cpu_s(path):
     """CPU seconds in a sampler file (lines: unix_time run nproc cpu_s sim_time, cpu_s
     the processes' own total so far): the sum of each process lifetime's last sample, a
@@ -83,7 +78,7 @@ def compare(reference, candidates):
     """Rows (one per candidate) and the choice. A scene: dict(label, records, cost_s),
     records as claims.record_of gives them."""
     scenes = [reference] + list(candidates)
-    cut = {s["label"]: cut_runs(s["records"]) for s in scenes}
+    cut = {s["label"]: claims.cut_runs(s["records"]) for s in scenes}
     finished = [dict(s, records=[r for r in s["records"] if r["ended"] != "cut"]) for s in scenes]
     scatter = {k: pooled_scatter(finished, k) for k, _ in KEYS}
     ref = finished[0]
@@ -138,7 +133,7 @@ def format_report(reference, candidates, rows, scatter, choice):
         for key, _ in KEYS:
             v = np.array([r[key] for r in fin], float) * mm
             cols.append(" ".join(f"{x:.1f}" for x in v) if len(v) else "-")
-        out.append(f"{s['label']:<29} {len(s['records']):>5} {cut_runs(s['records']):>4}  "
+        out.append(f"{s['label']:<29} {len(s['records']):>5} {claims.cut_runs(s['records']):>4}  "
                    f"{cols[0]:<23} {cols[1]:<23} {s['cost_s'] / 3600:.2f}")
     out.append("")
     for key, name in KEYS:

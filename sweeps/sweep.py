@@ -30,13 +30,14 @@ import sys
 import tomllib
 
 from sweeps.runner import DefinitionError, Job, Runner, main as runner_main
+from analysis.study_cost import deck_values
 
 # parameters a sweep may vary, with the range a value must lie in
 PARAMETERS = {
     "mu": (0.0, 10.0), "E": (1e3, 1e13), "e": (0.01, 1.0), "nu": (-1.0, 0.5),
     "rho": (1e-3, 1e5), "N": (1, 1e8), "width": (0.08, 10.0), "gap": (0.053, 1.0),
 }
-SCALES = ("tiny", "quick", "small", "paper", "study")
+SCALES = tuple(name for name in deck_values() if name)    # inputs/scale.in's presets
 POLICIES = ("per_run", "per_seed")
 
 
