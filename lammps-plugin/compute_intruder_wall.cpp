@@ -26,7 +26,9 @@
      12-14 force exerted by the wall on the intruder (first `walls` fix)
      15-17 total force exerted by the grains on the intruder
      18    number of grains touching the intruder
-     19    1 if the intruder is at rest (speed < vrest for a time trest), else 0
+     19    1 if the intruder is at rest, else 0: by speed (speed < vrest for a
+           time trest) or by drift (no point of it moved more than dmax from
+           where it was, for a time trest)
      20    wall-clock seconds spent in this compute so far, mean over the ranks
            (for the overhead benchmark: its share of the run's loop time)
      21-23 force exerted by the floor on the intruder: the z lo planes of the
@@ -46,8 +48,13 @@
                            is the reported wall (wall xlo: its x lo plane;
                            wall x POS: its x plane at POS), and all its planes
                            count towards the walls' total
-     rest vrest trest      at-rest thresholds (default 1.0e-3 m/s and 0.05 s
-                           in units si; required in any other unit style)
+     rest vrest trest      at rest by speed (default 1.0e-3 m/s and 0.05 s in
+     rest speed vrest trest  units si; required in any other unit style)
+     rest drift dmax trest at rest by drift: the centre's displacement plus
+                           radius times the rotation, measured from the
+                           position at the window's start, stays <= dmax for
+                           trest (vibration about a fixed position does not
+                           count, as it does with a speed threshold)
      release X Y Z         release position (default: centre of mass at the
                            first invocation; the angle counts from there)
 
@@ -95,12 +102,16 @@ enum {
 // what compute_vector carries from call to call (doubles; the tracer's tag too)
 enum {
   ST_VERSION = 0, ST_XREF = 1, ST_ORIGIN = 4, ST_TRACER = 7, ST_RADIUS, ST_SIDE, ST_ANGLE,
-  ST_ANGLE_PREV, ST_ANGLE_SEEN, ST_REST_SINCE, ST_WDIM, ST_ADIM, ST_OMEGA_PREV, ST_TIME_PREV, ST_N
+  ST_ANGLE_PREV, ST_ANGLE_SEEN, ST_REST_SINCE, ST_WDIM, ST_ADIM, ST_OMEGA_PREV, ST_TIME_PREV,
+  ST_REST_ANCHOR, ST_REST_BY = ST_REST_ANCHOR + 4, ST_N
 };
 // 0: no release state taken yet; 1: without ST_OMEGA_PREV, ST_TIME_PREV (read, the
-// first call after it unwraps by the nearest turn alone)
-static constexpr double STATE_VERSION = 2.0;
+// first call after it unwraps by the nearest turn alone); 2: without
+// ST_REST_ANCHOR, ST_REST_BY (read, by speed the rest timer goes on, by drift
+// it starts again at the first call)
+static constexpr double STATE_VERSION = 3.0;
 static constexpr int ST_N_V1 = ST_OMEGA_PREV;
+static constexpr int ST_N_V2 = ST_REST_ANCHOR;
 
 // the sums reduced every call
 enum {
@@ -140,7 +151,9 @@ ComputeIntruderWall::ComputeIntruderWall(LAMMPS *lmp, int narg, char **arg) :
   wall_pos = 0.0;
   adim = -1;
   radius_given = -1.0;
+  rest_by = REST_BY_SPEED;
   vrest = 1.0e-3;
+  drest = 0.0;
   trest = 0.05;
   first = true;
   invoked_first_angle = false;
@@ -184,14 +197,27 @@ ComputeIntruderWall::ComputeIntruderWall(LAMMPS *lmp, int narg, char **arg) :
       if (wall_ids.empty())
         error->all(FLERR, "Compute intruder/wall walls needs at least one fix wall/gran ID");
     } else if (strcmp(kw, "rest") == 0) {
-      if (iarg + 2 >= narg) utils::missing_cmd_args(FLERR, "compute intruder/wall rest", error);
-      vrest = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      trest = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-      if (vrest <= 0.0 || trest < 0.0)
-        error->all(FLERR, "Compute intruder/wall rest: need vrest > 0 and trest >= 0, got {} {}",
-                   vrest, trest);
+      if (iarg + 1 >= narg) utils::missing_cmd_args(FLERR, "compute intruder/wall rest", error);
+      // rest vrest trest (by speed), or rest speed|drift value trest
+      const bool named = strcmp(arg[iarg + 1], "speed") == 0 || strcmp(arg[iarg + 1], "drift") == 0;
+      if (named) rest_by = (arg[iarg + 1][0] == 'd') ? REST_BY_DRIFT : REST_BY_SPEED;
+      const int ivalue = iarg + (named ? 2 : 1);
+      if (ivalue + 1 >= narg) utils::missing_cmd_args(FLERR, "compute intruder/wall rest", error);
+      const double value = utils::numeric(FLERR, arg[ivalue], false, lmp);
+      trest = utils::numeric(FLERR, arg[ivalue + 1], false, lmp);
+      if (rest_by == REST_BY_DRIFT) {
+        drest = value;
+        if (drest <= 0.0 || trest <= 0.0)
+          error->all(FLERR, "Compute intruder/wall rest drift: need dmax > 0 and trest > 0, got {} {}",
+                     drest, trest);
+      } else {
+        vrest = value;
+        if (vrest <= 0.0 || trest < 0.0)
+          error->all(FLERR, "Compute intruder/wall rest: need vrest > 0 and trest >= 0, got {} {}",
+                     vrest, trest);
+      }
       rest_given = true;
-      iarg += 3;
+      iarg = ivalue + 2;
     } else if (strcmp(kw, "release") == 0) {
       if (iarg + 3 >= narg) utils::missing_cmd_args(FLERR, "compute intruder/wall release", error);
       for (int d = 0; d < 3; d++) xref[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
@@ -269,17 +295,20 @@ void ComputeIntruderWall::save_state()
   st[ST_ADIM] = adim;
   st[ST_OMEGA_PREV] = omega_prev;
   st[ST_TIME_PREV] = time_prev;
+  for (int k = 0; k < 4; k++) st[ST_REST_ANCHOR + k] = rest_anchor[k];
+  st[ST_REST_BY] = rest_by;
 }
 
 void ComputeIntruderWall::load_state()
 {
   const bool v1 = store->ncol == 1 && store->nrow == ST_N_V1 && store->vstore[ST_VERSION] == 1.0;
-  if (store->ncol != 1 || (store->nrow != ST_N && !v1))
+  const bool v2 = store->ncol == 1 && store->nrow == ST_N_V2 && store->vstore[ST_VERSION] == 2.0;
+  if (store->ncol != 1 || (store->nrow != ST_N && !v1 && !v2))
     error->all(FLERR, "Compute intruder/wall {}: the restart file's state has {} values, this "
                "version keeps {}: resume with the version that wrote it", id, store->nrow * store->ncol, static_cast<int>(ST_N));
   const double *st = store->vstore;
   if (st[ST_VERSION] == 0.0) return;    // written before the first call: take it now
-  if (st[ST_VERSION] != STATE_VERSION && !v1)
+  if (st[ST_VERSION] != STATE_VERSION && !v1 && !v2)
     error->all(FLERR, "Compute intruder/wall {}: unknown state format {} in the restart file", id,
                st[ST_VERSION]);
   if (static_cast<int>(st[ST_WDIM]) != wdim || static_cast<int>(st[ST_ADIM]) != adim)
@@ -300,7 +329,13 @@ void ComputeIntruderWall::load_state()
   rest_since = st[ST_REST_SINCE];
   omega_prev = v1 ? NAN : st[ST_OMEGA_PREV];
   time_prev = v1 ? NAN : st[ST_TIME_PREV];
-  if (v1) store->reset_global(ST_N, 1);    // saved in this version's layout from now on
+  // a window of the other criterion, or a drift window without its anchor,
+  // says nothing: it starts again at the first call
+  const int rest_by_saved = (v1 || v2) ? REST_BY_SPEED : static_cast<int>(st[ST_REST_BY]);
+  if (rest_by_saved != rest_by) rest_since = -1.0;
+  if (!v1 && !v2)
+    for (int k = 0; k < 4; k++) rest_anchor[k] = st[ST_REST_ANCHOR + k];
+  if (v1 || v2) store->reset_global(ST_N, 1);    // saved in this version's layout from now on
   first = false;
 }
 
@@ -647,12 +682,26 @@ void ComputeIntruderWall::compute_vector()
   omega_prev = omega[adim];
   time_prev = now;
 
-  // at rest: speed below vrest for trest without a break
-  const double speed = sqrt(vcm[0] * vcm[0] + vcm[1] * vcm[1] + vcm[2] * vcm[2]);
-  if (speed < vrest) {
-    if (rest_since < 0.0) rest_since = now;
-  } else
-    rest_since = -1.0;
+  if (rest_by == REST_BY_SPEED) {
+    // at rest: speed below vrest for trest without a break
+    const double speed = sqrt(vcm[0] * vcm[0] + vcm[1] * vcm[1] + vcm[2] * vcm[2]);
+    if (speed < vrest) {
+      if (rest_since < 0.0) rest_since = now;
+    } else
+      rest_since = -1.0;
+  } else {
+    // at rest: no point of the body farther than drest from where it was at
+    // the window's start (rest_since); a longer move starts the window again
+    double drift = radius * std::fabs(angle - rest_anchor[3]);
+    double dx2 = 0.0;
+    for (int k = 0; k < 3; k++) dx2 += (xcm[k] - rest_anchor[k]) * (xcm[k] - rest_anchor[k]);
+    drift += sqrt(dx2);
+    if (rest_since < 0.0 || drift > drest) {
+      rest_since = now;
+      for (int k = 0; k < 3; k++) rest_anchor[k] = xcm[k];
+      rest_anchor[3] = angle;
+    }
+  }
   vector[REST] = (rest_since >= 0.0 && now - rest_since >= trest) ? 1.0 : 0.0;
   vector[SECONDS] = all[S_SECONDS] / comm->nprocs;
   save_state();

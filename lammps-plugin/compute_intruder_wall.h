@@ -35,7 +35,10 @@ class ComputeIntruderWall : public Compute {
   int adim;               // axis of the cylinder: 0, 1, 2
   double radius_given;    // < 0: measured from the atoms
   double radius;          // used for the gap
-  double vrest, trest;    // at-rest: speed below vrest for a time trest
+  enum { REST_BY_SPEED, REST_BY_DRIFT };
+  int rest_by;            // what decides at rest
+  double vrest, trest;    // by speed: below vrest for a time trest
+  double drest;           // by drift: within drest of the anchor for trest
   std::vector<std::string> wall_ids;    // fix wall/gran or wall/cell ... contacts; the first is "the wall"
   // per-atom contact columns of the walls: flag, fx, fy, fz from column col;
   // reported: the wall's own (fix wall/gran: the first fix; wall/cell: one plane)
@@ -58,7 +61,8 @@ class ComputeIntruderWall : public Compute {
   tagint tracer;           // atom whose direction from the axis gives the angle
   double angle_prev_raw, angle;
   double omega_prev, time_prev;    // angular velocity about the axis and time at the last call
-  double rest_since;       // time the speed first fell below vrest (-1: moving)
+  double rest_since;       // start of the at-rest window (-1: none; by speed: moving)
+  double rest_anchor[4] = {0.0, 0.0, 0.0, 0.0};    // by drift: centre x, y, z and angle at rest_since
   double seconds = 0.0;    // wall-clock time spent in compute_vector on this rank
 
   // the release state, kept in an internal fix STORE/GLOBAL so that restart

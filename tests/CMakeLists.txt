@@ -226,6 +226,23 @@ foreach(bad ${BAD_DECK_VALUES})
   set_tests_properties(deck.bad_${var}_${value}_is_refused PROPERTIES PASS_REGULAR_EXPRESSION "${expect}"
     LABELS fast)
 endforeach()
+# in.release's own variables, refused the same way (on the tiny bed)
+set(BAD_RELEASE_VALUES
+  "rest_by|still|ERROR: rest_by = still: give drift or speed"
+  "rest_speed|0|ERROR: rest_speed = 0, rest_time = 0.05: give both > 0"
+  "rest_time|-1|ERROR: rest_speed = 1.0e-3, rest_time = -1: give both > 0")
+foreach(bad ${BAD_RELEASE_VALUES})
+  string(REPLACE "|" ";" parts "${bad}")
+  list(GET parts 0 var)
+  list(GET parts 1 value)
+  list(GET parts 2 expect)
+  add_test(NAME deck.bad_release_${var}_${value}_is_refused
+    COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/tiny -var out ${DECK_OUT}/bad
+            -var ${var} ${value} -log none
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
+  set_tests_properties(deck.bad_release_${var}_${value}_is_refused PROPERTIES FIXTURES_REQUIRED tiny_bed
+    PASS_REGULAR_EXPRESSION "${expect}")
+endforeach()
 add_test(NAME deck.bad_scale_tangential_is_refused
   COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/tiny -var out ${DECK_OUT}/bad
           -var scale_tangential maybe -log none

@@ -228,6 +228,63 @@ TEST_F(IntruderTest, AtRestFlagNeedsTheWholeWindow)
   EXPECT_EQ(c(19), 0.0);
 }
 
+// By drift the flag asks where the body is, not how fast it goes: a body
+// spinning in place (centre still) is moving, and a creeping one is at rest
+// only while its creep over the window stays below dmax.
+TEST_F(IntruderTest, AtRestByDriftCountsRotationAndCreep)
+{
+  // 100 rad/s about +y (v = omega x r, two ramps summed): the surface moves
+  // R * 100 * 1 ms = 0.45 mm per window, 4.5x dmax; the centre stays still
+  scene();
+  const double w = 100.0;
+  cmds({"velocity intruder ramp vx " + num(-w * R) + " " + num(w * R) + " z " + num(CZ - R) +
+            " " + num(CZ + R) + " units box",
+        "velocity intruder ramp vz " + num(w * R) + " " + num(-w * R) + " x " + num(CX - R) +
+            " " + num(CX + R) + " sum yes units box",
+        "compute intr intruder intruder/wall wall xlo axis y rest drift 1e-4 0.001",
+        "compute speed intruder intruder/wall wall xlo axis y rest speed 1e-3 0.001",
+        "thermo_style custom step c_intr[19] c_speed[19]", "thermo 100", "run 1500"});
+  // the spin is about the one set: the atoms' own inertia (0.5 mm spheres)
+  // counts in the body's, their spin (zero) in its angular momentum: -0.8 %
+  ASSERT_NEAR(c(10), w, 0.02 * w);
+  EXPECT_EQ(evaluate("c_speed[19]"), 1.0);    // centre still: at rest by speed
+  EXPECT_EQ(c(19), 0.0);
+
+  // creeping at 0.5 mm/s, below vrest: 0.5 um per 1 ms window
+  delete lmp;
+  lmp = make(MPI_COMM_WORLD);
+  scene();
+  cmds({"velocity intruder set 5e-4 0 0 units box",
+        "compute intr intruder intruder/wall wall xlo axis y rest drift 1e-7 0.001",
+        "compute loose intruder intruder/wall wall xlo axis y rest drift 1e-6 0.001",
+        "compute speed intruder intruder/wall wall xlo axis y rest 1e-3 0.001",
+        "thermo_style custom step c_intr[19] c_loose[19] c_speed[19]", "thermo 100", "run 1500"});
+  ASSERT_NEAR(c(6), 5e-4, 1e-12);
+  EXPECT_EQ(evaluate("c_speed[19]"), 1.0);
+  EXPECT_EQ(c(19), 0.0);                     // 0.5 um > 0.1 um: moving
+  EXPECT_EQ(evaluate("c_loose[19]"), 1.0);   // 0.5 um < 1 um: at rest
+}
+
+// The drift window goes on across a restart file: its start and anchor are
+// part of the release state
+TEST_F(IntruderTest, RestartKeepsTheDriftWindow)
+{
+  scene();
+  cmds({"compute intr intruder intruder/wall wall xlo axis y rest drift 1e-7 0.001",
+        "thermo_style custom step c_intr[19]", "thermo 100", "run 600"});
+  ASSERT_EQ(c(19), 0.0);    // still for 0.6 ms of the 1 ms window
+  const std::string file = scratch() + "intruder_drift.restart";
+  cmd("write_restart " + file);
+  delete lmp;
+  lmp = make(MPI_COMM_WORLD);
+  cmds({"read_restart " + file, "comm_modify vel yes", "neighbor 0.0005 bin",
+        "neigh_modify delay 0 every 1 check yes exclude type 2 2", "pair_style granular",
+        "pair_coeff * * " + CONTACT, "fix body intruder rigid single",
+        "compute intr intruder intruder/wall wall xlo axis y rest drift 1e-7 0.001",
+        "thermo_style custom step c_intr[19]", "thermo 100", "run 500"});
+  EXPECT_EQ(c(19), 1.0);    // 1.1 ms since the window began (0.5 ms since the restart)
+}
+
 // Its own cost, for the overhead benchmark: positive, and at most the run's time
 TEST_F(IntruderTest, ReportsTheTimeItSpends)
 {
@@ -295,6 +352,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"intruder intruder/wall wall xlo axis y walls body", "is rigid, not wall/gran"},
         BadInput{"intruder intruder/wall wall xlo axis y walls nocontacts", "needs the keyword contacts"},
         BadInput{"intruder intruder/wall wall xlo axis y rest 0 1", "rest: need vrest > 0"},
+        BadInput{"intruder intruder/wall wall xlo axis y rest drift 0 1", "rest drift: need dmax > 0"},
+        BadInput{"intruder intruder/wall wall xlo axis y rest drift 1e-4 0", "rest drift: need dmax > 0 and trest > 0"},
+        BadInput{"intruder intruder/wall wall xlo axis y rest drift 1e-4", "Illegal compute intruder/wall rest"},
         BadInput{"intruder intruder/wall wall xlo axis y frobnicate", "Unknown compute intruder/wall keyword"}),
     [](const ::testing::TestParamInfo<BadInput> &info) { return "case" + num(info.index); });
 

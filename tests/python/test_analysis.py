@@ -5,7 +5,7 @@ import os
 import numpy as np
 import pytest
 
-from analysis import averaging, claims, published, readers, scene_choice, study_cost
+from analysis import averaging, claims, published, readers, rest_rule, scene_choice, study_cost
 
 HERE = os.path.dirname(__file__)
 
@@ -546,3 +546,39 @@ def test_scene_choice_cost_reads_every_log_of_the_run_and_its_bed(tmp_path):
                                      "4 run 2 90.0 0.3\n")
     assert scene_choice.sampled_cpu_s(str(run / "samples.txt")) == pytest.approx(390.0)
     assert scene_choice.run_cost_s(str(run), str(bed)) == pytest.approx(390.0 + 60.0)
+
+
+# --- the drift rule replayed on trajectory rows -------------------------------
+
+def rest_rule_trajectory(tmp_path, name, z_of_t, angle_of_t=lambda t: 0.0 * t, dt=1e-3, tend=0.3):
+    """Rows every dt of a body whose centre height is z_of_t (m) and angle angle_of_t (rad)."""
+    head = ("# lammps 20250204 commit x scale tiny seed 1 mu 0.5 R 0.0375\n"
+            "# time xcm ycm zcm horizontal penetration vx vy vz angle omega gap fwall_x fwall_y fwall_z "
+            "fgrain_x fgrain_y fgrain_z ntouch rest ffloor_z\n")
+    t = np.arange(0.0, tend + 0.5 * dt, dt)
+    z, a = z_of_t(t), angle_of_t(t)
+    rows = [[ti, 0.1, 0.0265, zi, 0.0, 0.3 - zi, 0, 0, 0, ai, 0, 0, 0, 0, 0, 0, 0, 0, 5, 0, 0]
+            for ti, zi, ai in zip(t, z, a)]
+    p = tmp_path / name
+    p.write_text(head + "".join(" ".join(repr(float(v)) for v in r) + "\n" for r in rows))
+    return str(p)
+
+
+def test_rest_rule_ends_a_vibrating_body_and_not_a_creeping_one(tmp_path):
+    # settles at t = 0.1 s, then vibrates +-10 um at 200 Hz (speed amplitude 12.6 mm/s,
+    # far above the speed rule's 1 mm/s): the drift rule (dmax 50 um) ends it one
+    # window (0.05 s) after it settled, to a row
+    settle = lambda t: np.where(t < 0.1, 0.3 - 0.5 * t, 0.25) + np.where(t >= 0.1, 1e-5 * np.sin(2 * np.pi * 200 * t), 0)
+    r = rest_rule.replay(rest_rule_trajectory(tmp_path, "v.dat", settle), 5e-5, 0.05)
+    assert r["drift_end"] == pytest.approx(0.15, abs=1.5e-3)
+    assert abs(r["ddepth"]) <= 2e-5    # within the vibration's amplitude of the last row
+    # creeping at 2 mm/s (0.1 mm per window, twice dmax): never at rest
+    creep = lambda t: 0.3 - 2e-3 * t
+    assert rest_rule.replay(rest_rule_trajectory(tmp_path, "c.dat", creep), 5e-5, 0.05)["drift_end"] is None
+    # turning in place at 2 mrad/s: R x 0.1 mrad = 3.75 um per window, below dmax: at rest;
+    # at 40 mrad/s, 75 um per window: never
+    still = lambda t: 0.25 + 0.0 * t
+    slow = rest_rule.replay(rest_rule_trajectory(tmp_path, "s.dat", still, lambda t: 2e-3 * t), 5e-5, 0.05)
+    assert slow["drift_end"] == pytest.approx(0.05, abs=1.5e-3)
+    fast = rest_rule.replay(rest_rule_trajectory(tmp_path, "f.dat", still, lambda t: 4e-2 * t), 5e-5, 0.05)
+    assert fast["drift_end"] is None
