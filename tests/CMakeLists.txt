@@ -195,60 +195,54 @@ set_tests_properties(deck.dt_user_negative_is_refused PROPERTIES
   PASS_REGULAR_EXPRESSION "ERROR: dt_user = -1e-6: give a timestep > 0 s, or 0 for the rule")
 
 # The decks refuse bad parameters before anything runs, naming the variable,
-# its value and the allowed range
+# its value and the allowed range: deck|variable|value|expected message
+# (in.pour on the tiny scene; in.release on the tiny bed, its own variables)
 set(BAD_DECK_VALUES
-  "mu|-1|ERROR: mu = -1: the friction coefficient must be >= 0"
-  "mu_wall|-1|ERROR: mu_wall = -1: the walls friction coefficient must be >= 0"
-  "E|0|ERROR: E = 0: Young modulus must be > 0 Pa"
-  "e|1.5|ERROR: e = 1.5: the restitution coefficient must be in .0, 1."
-  "e|0|ERROR: e = 0: the restitution coefficient must be in"
-  "nu|0.5|ERROR: nu = 0.5: Poisson ratio must be in .-1, 0.5."
-  "rho|0|ERROR: rho = 0: the grain density must be > 0"
-  "rlo|0|ERROR: rlo = 0: the smallest grain radius must be > 0"
-  "rhi|0.0005|ERROR: rhi = 0.0005: the largest grain radius must be >= rlo"
-  "N|0|ERROR: N = 0: the number of grains must be >= 1"
-  "width|0.001|ERROR: width = 0.001: the cell width must be >= 4 rhi = 0.013 m"
-  "gap|0.001|ERROR: gap = 0.001: the cell gap must be >= 2 rhi = 0.0065 m"
-  "safety|2|ERROR: safety = 2: the stability fraction must be in"
-  "sleep|maybe|ERROR: sleep = maybe: give yes or no"
-  "styles|fast|ERROR: styles = fast: give plugin or stock"
-  "pair|stock|ERROR: -var pair, walls and rigid are one switch now: -var styles plugin .the default. or stock"
-  "walls|cell|ERROR: -var pair, walls and rigid are one switch now")
+  "pour|mu|-1|ERROR: mu = -1: the friction coefficient must be >= 0"
+  "pour|mu_wall|-1|ERROR: mu_wall = -1: the walls friction coefficient must be >= 0"
+  "pour|E|0|ERROR: E = 0: Young modulus must be > 0 Pa"
+  "pour|e|1.5|ERROR: e = 1.5: the restitution coefficient must be in .0, 1."
+  "pour|e|0|ERROR: e = 0: the restitution coefficient must be in"
+  "pour|nu|0.5|ERROR: nu = 0.5: Poisson ratio must be in .-1, 0.5."
+  "pour|rho|0|ERROR: rho = 0: the grain density must be > 0"
+  "pour|rlo|0|ERROR: rlo = 0: the smallest grain radius must be > 0"
+  "pour|rhi|0.0005|ERROR: rhi = 0.0005: the largest grain radius must be >= rlo"
+  "pour|N|0|ERROR: N = 0: the number of grains must be >= 1"
+  "pour|width|0.001|ERROR: width = 0.001: the cell width must be >= 4 rhi = 0.013 m"
+  "pour|gap|0.001|ERROR: gap = 0.001: the cell gap must be >= 2 rhi = 0.0065 m"
+  "pour|safety|2|ERROR: safety = 2: the stability fraction must be in"
+  "pour|sleep|maybe|ERROR: sleep = maybe: give yes or no"
+  "pour|styles|fast|ERROR: styles = fast: give plugin or stock"
+  "pour|pair|stock|ERROR: -var pair, walls and rigid are one switch now: -var styles plugin .the default. or stock"
+  "pour|walls|cell|ERROR: -var pair, walls and rigid are one switch now"
+  "release|scale_tangential|maybe|ERROR: scale_tangential must be yes or no, got maybe"
+  "release|rest_by|still|ERROR: rest_by = still: give drift or speed"
+  "release|rest_speed|0|ERROR: rest_speed = 0, rest_time = 0.05: give both > 0"
+  "release|rest_time|-1|ERROR: rest_speed = 1.0e-3, rest_time = -1: give both > 0")
 foreach(bad ${BAD_DECK_VALUES})
   string(REPLACE "|" ";" parts "${bad}")
-  list(GET parts 0 var)
-  list(GET parts 1 value)
-  list(GET parts 2 expect)
-  add_test(NAME deck.bad_${var}_${value}_is_refused
-    COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.pour -var scale tiny -var ${var} ${value}
+  list(GET parts 0 deck)
+  list(GET parts 1 var)
+  list(GET parts 2 value)
+  list(GET parts 3 expect)
+  if(deck STREQUAL "pour")
+    set(name deck.bad_${var}_${value}_is_refused)
+    set(deck_args -var scale tiny)
+  else()
+    set(name deck.bad_release_${var}_${value}_is_refused)
+    set(deck_args -var bed ${DECK_OUT}/tiny)
+  endif()
+  add_test(NAME ${name}
+    COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.${deck} ${deck_args} -var ${var} ${value}
             -var out ${DECK_OUT}/bad -log none
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
-  set_tests_properties(deck.bad_${var}_${value}_is_refused PROPERTIES PASS_REGULAR_EXPRESSION "${expect}"
-    LABELS fast)
+  set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${expect}")
+  if(deck STREQUAL "pour")
+    set_tests_properties(${name} PROPERTIES LABELS fast)
+  else()
+    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED tiny_bed)
+  endif()
 endforeach()
-# in.release's own variables, refused the same way (on the tiny bed)
-set(BAD_RELEASE_VALUES
-  "rest_by|still|ERROR: rest_by = still: give drift or speed"
-  "rest_speed|0|ERROR: rest_speed = 0, rest_time = 0.05: give both > 0"
-  "rest_time|-1|ERROR: rest_speed = 1.0e-3, rest_time = -1: give both > 0")
-foreach(bad ${BAD_RELEASE_VALUES})
-  string(REPLACE "|" ";" parts "${bad}")
-  list(GET parts 0 var)
-  list(GET parts 1 value)
-  list(GET parts 2 expect)
-  add_test(NAME deck.bad_release_${var}_${value}_is_refused
-    COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/tiny -var out ${DECK_OUT}/bad
-            -var ${var} ${value} -log none
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
-  set_tests_properties(deck.bad_release_${var}_${value}_is_refused PROPERTIES FIXTURES_REQUIRED tiny_bed
-    PASS_REGULAR_EXPRESSION "${expect}")
-endforeach()
-add_test(NAME deck.bad_scale_tangential_is_refused
-  COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/tiny -var out ${DECK_OUT}/bad
-          -var scale_tangential maybe -log none
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
-set_tests_properties(deck.bad_scale_tangential_is_refused PROPERTIES FIXTURES_REQUIRED tiny_bed
-  PASS_REGULAR_EXPRESSION "ERROR: scale_tangential must be yes or no, got maybe")
 add_test(NAME deck.release_without_a_bed_says_to_pour_first
   COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/no-such-bed -log none
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
