@@ -22,8 +22,8 @@ import numpy as np
 from analysis import readers
 
 
-def drift_rest_time(traj, dmax, trest, radius):
-    """First row time at which the drift rule says at rest, or None."""
+def drift_rest_row(traj, dmax, trest, radius):
+    """Index of the first row at which the drift rule says at rest, or None."""
     t = traj["time"]
     x = np.column_stack([traj["xcm"], traj["ycm"], traj["zcm"]])
     angle = traj["angle"]
@@ -43,7 +43,7 @@ def replay(path, dmax, trest):
     if not isinstance(radius, float):
         raise ValueError(f"{path}: no intruder radius R in the provenance line")
     t = traj["time"]
-    i = drift_rest_time(traj, dmax, trest, radius)
+    i = drift_rest_row(traj, dmax, trest, radius)
     row = {"path": path, "end": t[-1], "rest_at_end": traj["rest"][-1] == 1.0}
     if i is None:
         row["drift_end"] = None

@@ -331,11 +331,13 @@ void ComputeIntruderWall::load_state()
   time_prev = v1 ? NAN : st[ST_TIME_PREV];
   // a window of the other criterion, or a drift window without its anchor,
   // says nothing: it starts again at the first call
-  const int rest_by_saved = (v1 || v2) ? REST_BY_SPEED : static_cast<int>(st[ST_REST_BY]);
+  const bool older = v1 || v2;
+  const int rest_by_saved = older ? REST_BY_SPEED : static_cast<int>(st[ST_REST_BY]);
   if (rest_by_saved != rest_by) rest_since = -1.0;
-  if (!v1 && !v2)
+  if (older)
+    store->reset_global(ST_N, 1);    // saved in this version's layout from now on
+  else
     for (int k = 0; k < 4; k++) rest_anchor[k] = st[ST_REST_ANCHOR + k];
-  if (v1 || v2) store->reset_global(ST_N, 1);    // saved in this version's layout from now on
   first = false;
 }
 

@@ -228,20 +228,17 @@ foreach(bad ${BAD_DECK_VALUES})
   if(deck STREQUAL "pour")
     set(name deck.bad_${var}_${value}_is_refused)
     set(deck_args -var scale tiny)
+    set(deck_properties LABELS fast)
   else()
     set(name deck.bad_release_${var}_${value}_is_refused)
     set(deck_args -var bed ${DECK_OUT}/tiny)
+    set(deck_properties FIXTURES_REQUIRED tiny_bed)
   endif()
   add_test(NAME ${name}
     COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.${deck} ${deck_args} -var ${var} ${value}
             -var out ${DECK_OUT}/bad -log none
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
-  set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${expect}")
-  if(deck STREQUAL "pour")
-    set_tests_properties(${name} PROPERTIES LABELS fast)
-  else()
-    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED tiny_bed)
-  endif()
+  set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${expect}" ${deck_properties})
 endforeach()
 add_test(NAME deck.release_without_a_bed_says_to_pour_first
   COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/no-such-bed -log none
