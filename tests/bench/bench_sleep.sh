@@ -1,21 +1,38 @@
 #!/usr/bin/env bash
-# Benchmark: a release with sleeping grains (fix sleep) against the same
-# release without, side by side on two cores (one rank each, so both see the
-# same machine), from one bed or from one restart file of a release.
+# Benchmark: a run with sleeping grains (fix sleep) against the same run
+# without, side by side on two cores (one rank each, so both see the same
+# machine): a release from a bed or from a restart file of a release, or a
+# window of a pour from one of its restart files.
 # Prints each run's CPU seconds (loop time x CPU use, from its log), their
-# ratio, the sleepers at the end, and analysis.compare_runs's NRMSE of
-# z(t) and x(t) and final differences (the run with sleep against the one
-# without).
+# ratio and the sleepers at the end; for a release analysis.compare_runs's
+# NRMSE of z(t) and x(t) and final differences (the run with sleep against
+# the one without), for a pour the grains in and the bed's surface height at
+# the window's end (the same insertion schedule gives the same grains in).
 # usage: tests/bench/bench_sleep.sh BED_DIR [SECONDS] [-var NAME VALUE ...]
+#        POUR=FILE tests/bench/bench_sleep.sh - SECONDS [-var NAME VALUE ...]
 #   BED_DIR: a bed from inputs/in.pour (or in.release -var relax_only yes);
 #   SECONDS: maxtime of the release (default 0.01); the -var pairs go to both
 #   runs (E, mu, safety, ...). RESUME=FILE starts both from a restart file of a
 #   release of that bed (SECONDS then counts from the release's start, as
-#   maxtime does). SLEEP="-var sleep_time T -var sleep_force F ..." sets the
-#   sleeping run's thresholds (default: fix sleep's own defaults).
+#   maxtime does). POUR=FILE runs in.pour on from a restart file of a pour
+#   (pour.restart.a or .b) for SECONDS more; give the pour's own variables
+#   (scale, seed, E, safety, e_tol, width, N, ...) as -var pairs, as the pour
+#   had them (a restart file does not hold them). SLEEP="-var sleep_time T
+#   -var sleep_force F ..." sets the sleeping run's thresholds (default: fix
+#   sleep's own defaults).
 set -euo pipefail
 . "$(dirname "$0")/common.sh"
-bed=$(cd "$1" && pwd) t=${2:-0.01}
+if [ -n "${POUR:-}" ]; then
+  pour=$(cd "$(dirname "$POUR")" && pwd)/$(basename "$POUR") t=${2:?give SECONDS of pour}
+  deck=pour
+  # in.pour runs up to maxtime of physical time: the file's time plus SECONDS
+  start=$(lmp -in "$here/tests/bench/in.restart_time" -var file "$pour" -log none | awk '/^RESTART/ {print $3}')
+  [ -n "$start" ] || { echo "bench_sleep: cannot read $pour" >&2; exit 1; }
+  until=$("$HELESHAW_PYTHON" -c "print(repr($start + $t))")
+else
+  bed=$(cd "$1" && pwd) t=${2:-0.01}
+  deck=release
+fi
 shift $(( $# >= 2 ? 2 : $# ))
 out=${BENCH_OUT:-$here/build/bench-sleep}
 mkdir -p "$out"
@@ -23,28 +40,46 @@ cd "$here/inputs"
 declare -A cpu
 for v in sleep nosleep; do
   d="$out/$v"; rm -rf "$d"; mkdir -p "$d"
-  resume=()
-  if [ -n "${RESUME:-}" ]; then
-    cp "$RESUME" "$d/resume.restart"; cp "$RESUME.rigid" "$d/resume.restart.rigid"
-    resume=(-var resume "$d/resume.restart")
-  fi
   if [ $v = sleep ]; then s=(-var sleep yes ${SLEEP:-}); else s=(-var sleep no); fi
-  lmp -in in.release -var bed "$bed" -var out "$d" -var maxtime "$t" "$@" "${s[@]}" "${resume[@]}" \
-      -log "$d/log.release" > "$d/screen" 2>&1 &
+  if [ $deck = pour ]; then
+    # the pour does not settle within the window: in.pour writes its restart
+    # file and exits with status 2, which ends the window
+    run=(-in in.pour -var out "$d" -var resume "$pour" -var maxtime "$until" -var restart_every 100000000)
+  else
+    resume=()
+    if [ -n "${RESUME:-}" ]; then
+      cp "$RESUME" "$d/resume.restart"; cp "$RESUME.rigid" "$d/resume.restart.rigid"
+      resume=(-var resume "$d/resume.restart")
+    fi
+    run=(-in in.release -var bed "$bed" -var out "$d" -var maxtime "$t" "${resume[@]}")
+  fi
+  lmp "${run[@]}" "$@" "${s[@]}" -log "$d/log.$deck" > "$d/screen" 2>&1 &
 done
-wait
+wait || true
+# the last value of a thermo column in a log (under its last header)
+column() { awk -v name="$2" '/^ +Step/ {c = 0; for (i = 1; i <= NF; i++) if ($i == name) c = i; next}
+                             c && /^ +[0-9]/ {n = $c} END {print n}' "$1"; }
 for v in sleep nosleep; do
-  log="$out/$v/log.release"
-  grep -q "^RELEASE" "$out/$v/screen" || { echo "bench_sleep: the $v run failed, see $out/$v/screen" >&2; exit 1; }
+  log="$out/$v/log.$deck"
+  if [ $deck = pour ]; then ok="did not settle within maxtime|^BED"; else ok="^RELEASE"; fi
+  grep -Eq "$ok" "$out/$v/screen" || { echo "bench_sleep: the $v run failed, see $out/$v/screen" >&2; exit 1; }
   # CPU seconds of every run in the log (relaxation and release)
   cpu[$v]=$(awk '/^Loop time/ {t = $4} /% CPU use/ {s += t * $1 / 100} END {printf "%.1f", s}' "$log")
 done
-# f_sleep[1] (sleepers) in the last thermo row under its header
-asleep=$(awk '/^ +Step/ {c = 0; for (i = 1; i <= NF; i++) if ($i == "f_sleep[1]") c = i; next}
-              c && /^ +[0-9]/ {n = $c} END {print n}' "$out/sleep/log.release")
-echo "sleeping grains ($(date -u +%Y-%m-%dT%H:%MZ), commit $(git -C "$here" rev-parse --short HEAD), bed $bed, to t = $t s${RESUME:+ from $RESUME}, 1 rank each, side by side)"
+asleep=$(column "$out/sleep/log.$deck" "f_sleep[1]")
+if [ $deck = pour ]; then where="pour $pour, t = $start to $until s"
+else where="bed $bed, to t = $t s${RESUME:+ from $RESUME}"; fi
+echo "sleeping grains ($(date -u +%Y-%m-%dT%H:%MZ), commit $(git -C "$here" rev-parse --short HEAD), $where, 1 rank each, side by side)"
 echo "  sleep args: ${SLEEP:-the fix defaults}; common: $*"
-printf "  %-8s %10s\n" run "CPU s"
-printf "  %-8s %10s\n" nosleep "${cpu[nosleep]}" sleep "${cpu[sleep]}"
+if [ $deck = pour ]; then
+  printf "  %-8s %10s %8s %12s\n" run "CPU s" grains "surface (m)"
+  for v in nosleep sleep; do
+    printf "  %-8s %10s %8s %12s\n" $v "${cpu[$v]}" "$(column "$out/$v/log.pour" Atoms)" "$(column "$out/$v/log.pour" "f_pour[3]")"
+  done
+else
+  printf "  %-8s %10s\n" run "CPU s"
+  printf "  %-8s %10s\n" nosleep "${cpu[nosleep]}" sleep "${cpu[sleep]}"
+fi
 echo "  CPU ratio (no sleep / sleep): $(py "${cpu[nosleep]}/${cpu[sleep]}"); grains asleep at the end: $asleep"
-"$HELESHAW_PYTHON" -m analysis.compare_runs "$out/sleep/trajectory.dat" "$out/nosleep/trajectory.dat"
+[ $deck = release ] && "$HELESHAW_PYTHON" -m analysis.compare_runs "$out/sleep/trajectory.dat" "$out/nosleep/trajectory.dat"
+exit 0
