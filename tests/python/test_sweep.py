@@ -1,6 +1,7 @@
 """The sweep runner end to end with the real LAMMPS at the tiny scale: a
 complete manifest, resume after a kill, a corrupted output redone, and bad
 definitions refused before anything runs."""
+import glob
 import json
 import os
 import signal
@@ -337,7 +338,12 @@ def test_job_array_tasks_keep_each_others_records(tmp_path):
     assert [r["status"] for r in manifest(out)["runs"]] == ["done", "done"]
 
 
-@pytest.mark.parametrize("name", ["fric", "young", "rest", "paper_fric", "paper_fric_plates", "paper_geometry"])
+# every definition of sweeps.sweep (fidelity.toml is the fidelity ladder's, tested with it)
+SWEEP_DEFINITIONS = sorted(os.path.basename(p)[:-5] for p in glob.glob(os.path.join(ROOT, "sweeps", "*.toml"))
+                           if not p.endswith("fidelity.toml"))
+
+
+@pytest.mark.parametrize("name", SWEEP_DEFINITIONS)
 def test_every_definition_loads_and_its_header_gives_its_cost(name):
     # the definitions users run: valid for the runner, and each says what it costs
     from sweeps import sweep as sweep_module
