@@ -218,7 +218,9 @@ set(BAD_DECK_VALUES
   "release|scale_tangential|maybe|ERROR: scale_tangential must be yes or no, got maybe"
   "release|rest_by|still|ERROR: rest_by = still: give drift or speed"
   "release|rest_speed|0|ERROR: rest_speed = 0, rest_time = 0.05: give both > 0"
-  "release|rest_time|-1|ERROR: rest_speed = 1.0e-3, rest_time = -1: give both > 0")
+  "release|rest_time|-1|ERROR: rest_speed = 1.0e-3, rest_time = -1: give both > 0"
+  "release|balance|maybe|ERROR: balance = maybe: give yes or no"
+  "release|balance_dims|y|ERROR: balance_dims = y: give x, z or xz")
 foreach(bad ${BAD_DECK_VALUES})
   string(REPLACE "|" ";" parts "${bad}")
   list(GET parts 0 deck)
