@@ -24,14 +24,15 @@ set -euo pipefail
 . "$(dirname "$0")/common.sh"
 if [ -n "${POUR:-}" ]; then
   pour=$(cd "$(dirname "$POUR")" && pwd)/$(basename "$POUR") t=${2:?give SECONDS of pour}
-  deck=pour
   # in.pour runs up to maxtime of physical time: the file's time plus SECONDS
-  start=$(lmp -in "$here/tests/bench/in.restart_time" -var file "$pour" -log none | awk '/^RESTART/ {print $3}')
+  start=$(printf 'read_restart "%s"\nprint "RESTART $(time)"\n' "$pour" | lmp -log none | awk '/^RESTART/ {print $2}')
   [ -n "$start" ] || { echo "bench_sleep: cannot read $pour" >&2; exit 1; }
   until=$("$HELESHAW_PYTHON" -c "print(repr($start + $t))")
+  # the pour does not settle within the window: in.pour says so and stops
+  deck=pour ended="did not settle within maxtime|^BED" where="pour $pour, t = $start to $until s"
 else
   bed=$(cd "$1" && pwd) t=${2:-0.01}
-  deck=release
+  deck=release ended="^RELEASE" where="bed $bed, to t = $t s${RESUME:+ from $RESUME}"
 fi
 shift $(( $# >= 2 ? 2 : $# ))
 out=${BENCH_OUT:-$here/build/bench-sleep}
@@ -42,8 +43,6 @@ for v in sleep nosleep; do
   d="$out/$v"; rm -rf "$d"; mkdir -p "$d"
   if [ $v = sleep ]; then s=(-var sleep yes ${SLEEP:-}); else s=(-var sleep no); fi
   if [ $deck = pour ]; then
-    # the pour does not settle within the window: in.pour writes its restart
-    # file and exits with status 2, which ends the window
     run=(-in in.pour -var out "$d" -var resume "$pour" -var maxtime "$until" -var restart_every 100000000)
   else
     resume=()
@@ -55,20 +54,17 @@ for v in sleep nosleep; do
   fi
   lmp "${run[@]}" "$@" "${s[@]}" -log "$d/log.$deck" > "$d/screen" 2>&1 &
 done
-wait || true
+wait
 # the last value of a thermo column in a log (under its last header)
 column() { awk -v name="$2" '/^ +Step/ {c = 0; for (i = 1; i <= NF; i++) if ($i == name) c = i; next}
                              c && /^ +[0-9]/ {n = $c} END {print n}' "$1"; }
 for v in sleep nosleep; do
   log="$out/$v/log.$deck"
-  if [ $deck = pour ]; then ok="did not settle within maxtime|^BED"; else ok="^RELEASE"; fi
-  grep -Eq "$ok" "$out/$v/screen" || { echo "bench_sleep: the $v run failed, see $out/$v/screen" >&2; exit 1; }
+  grep -Eq "$ended" "$out/$v/screen" || { echo "bench_sleep: the $v run failed, see $out/$v/screen" >&2; exit 1; }
   # CPU seconds of every run in the log (relaxation and release)
   cpu[$v]=$(awk '/^Loop time/ {t = $4} /% CPU use/ {s += t * $1 / 100} END {printf "%.1f", s}' "$log")
 done
 asleep=$(column "$out/sleep/log.$deck" "f_sleep[1]")
-if [ $deck = pour ]; then where="pour $pour, t = $start to $until s"
-else where="bed $bed, to t = $t s${RESUME:+ from $RESUME}"; fi
 echo "sleeping grains ($(date -u +%Y-%m-%dT%H:%MZ), commit $(git -C "$here" rev-parse --short HEAD), $where, 1 rank each, side by side)"
 echo "  sleep args: ${SLEEP:-the fix defaults}; common: $*"
 if [ $deck = pour ]; then
