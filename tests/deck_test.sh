@@ -14,8 +14,13 @@ case $what in
     rm -f "$out/bed.restart" "$out/bed.summary"
     "$lmp" -in in.pour -var out "$out" -log "$out/log.pour" "$@" > /dev/null
     test -s "$out/bed.restart" || { echo "FAIL: no bed.restart"; exit 1; }
-    grep -E "^BED grains [0-9]+ height 0\.[0-9]+ m packing 0\.[0-9]+ ke [0-9.e+-]+ J walltime" "$out/bed.summary" \
+    grep -E "^BED grains [0-9]+ height 0\.[0-9]+ m packing 0\.[0-9]+ coordination [0-9.]+ ke [0-9.e+-]+ J walltime" "$out/bed.summary" \
       || { echo "FAIL: bad bed.summary"; cat "$out/bed.summary"; exit 1; }
+    # grain-grain contacts per grain: above 1 in a settled bed of more than a
+    # layer (every grain rests on others or on the floor, most on others), below
+    # 12 (a random packing of these radii, 1.5:1 at most, has about 4-7)
+    awk '{for (i = 1; i < NF; i++) if ($i == "coordination") z = $(i+1)} END {exit !(z > 1 && z < 12)}' \
+      "$out/bed.summary" || { echo "FAIL: coordination outside (1, 12)"; cat "$out/bed.summary"; exit 1; }
     grep -q "lammps 20250204" "$out/bed.summary" || { echo "FAIL: no LAMMPS version in summary"; exit 1; }
     ;;
   release)
