@@ -18,7 +18,7 @@ case $what in
       || { echo "FAIL: bad bed.summary"; cat "$out/bed.summary"; exit 1; }
     # grain-grain contacts per grain: above 1 in a settled bed of more than a
     # layer (every grain rests on others or on the floor, most on others), below
-    # 12 (a random packing of these radii, 1.5:1 at most, has about 4-7)
+    # 12 (a random frictional packing has about 4-6, even of the paper's 1-3.25 mm radii)
     awk '{for (i = 1; i < NF; i++) if ($i == "coordination") z = $(i+1)} END {exit !(z > 1 && z < 12)}' \
       "$out/bed.summary" || { echo "FAIL: coordination outside (1, 12)"; cat "$out/bed.summary"; exit 1; }
     grep -q "lammps 20250204" "$out/bed.summary" || { echo "FAIL: no LAMMPS version in summary"; exit 1; }
