@@ -7,7 +7,7 @@
 /* ----------------------------------------------------------------------
    fix sleep
 
-   fix ID group sleep [speed v] [time t] [force f]
+   fix ID group sleep [speed v] [time t] [force f] [scan auto|wakers|sleepers]
 
    A grain of the group that has been slow (speed and the surface speed of
    its spin, |omega| r, below v) and steady (net force below f of its
@@ -31,6 +31,12 @@
      state, since a contact between two sleepers is no longer computed and
      one with an awake atom is: without that, every state change would wake
      the neighbours (deep in a bed a contact carries many weights).
+
+   The touch test runs over the full neighbor lists of the wakers or of
+   the sleepers, whichever hold fewer neighbors in total (scan auto): the
+   same pairs either way, so the same wakes; a plunge moves most of a bed
+   (few sleepers), a bed at rest has few wakers. scan wakers or sleepers
+   fixes the side (for benchmarks and tests).
 
    Defaults, from the grains and gravity (|g| from every fix gravity, in
    the unit style's acceleration), with r_min the smallest radius in the
@@ -67,12 +73,13 @@ using namespace FixConst;
 // per-atom values in exchange and restart buffers: asleep, slow, fref[3], changed
 static constexpr int NPERATOM = 6;
 static constexpr double BIG = 1.0e30;
+enum { SCAN_AUTO, SCAN_WAKERS, SCAN_SLEEPERS };
 
 FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), speed(0.0), sleep_time(0.0), force_frac(0.1), speed_set(false),
-    time_set(false), gmag(0.0), nsleep(1), slow(nullptr), fref(nullptr), changed(nullptr),
-    request(nullptr), reref(nullptr), nmax_request(0), list(nullptr), nfell(0),
-    nwoke_touch(0), nwoke_force(0), derived(false)
+    time_set(false), scan(SCAN_AUTO), gmag(0.0), nsleep(1), slow(nullptr), fref(nullptr),
+    changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), nmax_request(0),
+    list(nullptr), nfell(0), nwoke_touch(0), nwoke_force(0), derived(false)
 {
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag || !atom->rmass_flag)
     error->all(FLERR, "Fix sleep requires atom style sphere (radius, omega, torque, rmass)");
@@ -80,6 +87,18 @@ FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
   int iarg = 3;
   while (iarg < narg) {
     if (iarg + 2 > narg) error->all(FLERR, "Fix sleep: keyword {} needs a value", arg[iarg]);
+    if (strcmp(arg[iarg], "scan") == 0) {
+      if (strcmp(arg[iarg + 1], "auto") == 0)
+        scan = SCAN_AUTO;
+      else if (strcmp(arg[iarg + 1], "wakers") == 0)
+        scan = SCAN_WAKERS;
+      else if (strcmp(arg[iarg + 1], "sleepers") == 0)
+        scan = SCAN_SLEEPERS;
+      else
+        error->all(FLERR, "Fix sleep scan must be auto, wakers or sleepers, got {}", arg[iarg + 1]);
+      iarg += 2;
+      continue;
+    }
     const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
     if (strcmp(arg[iarg], "speed") == 0) {
       if (value <= 0.0) error->all(FLERR, "Fix sleep speed must be > 0 (velocity units), got {}", value);
@@ -94,7 +113,7 @@ FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, "Fix sleep force must be in (0, 10] (fraction of a grain's weight), got {}", value);
       force_frac = value;
     } else
-      error->all(FLERR, "Fix sleep: unknown keyword {} (speed, time, force)", arg[iarg]);
+      error->all(FLERR, "Fix sleep: unknown keyword {} (speed, time, force, scan)", arg[iarg]);
     iarg += 2;
   }
 
@@ -138,6 +157,7 @@ FixSleep::~FixSleep()
   memory->destroy(vector_atom);
   memory->destroy(request);
   memory->destroy(reref);
+  memory->destroy(waker);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -283,9 +303,23 @@ void FixSleep::grow_request()
     nmax_request = atom->nmax;
     memory->destroy(request);
     memory->destroy(reref);
+    memory->destroy(waker);
     memory->create(request, nmax_request, "sleep:request");
     memory->create(reref, nmax_request, "sleep:reref");
+    memory->create(waker, nmax_request, "sleep:waker");
   }
+}
+
+/* ----------------------------------------------------------------------
+   do atoms i and j overlap (the test of both scans: the same pairs give
+   the same answer whichever side runs it)
+------------------------------------------------------------------------- */
+
+static inline bool overlap(double **x, const double *radius, int i, int j)
+{
+  const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+  const double radsum = radius[i] + radius[j];
+  return dx * dx + dy * dy + dz * dz < radsum * radsum;
 }
 
 /* ----------------------------------------------------------------------
@@ -295,16 +329,39 @@ void FixSleep::grow_request()
 void FixSleep::request_touching_sleepers(int i)
 {
   double **x = atom->x;
-  double *radius = atom->radius;
+  const double *radius = atom->radius;
   const int *mask = atom->mask;
   const int *jlist = list->firstneigh[i];
   for (int jj = 0; jj < list->numneigh[i]; jj++) {
     const int j = jlist[jj] & NEIGHMASK;
-    if (!(mask[j] & sleepbit)) continue;
-    const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-    const double radsum = radius[i] + radius[j];
-    if (dx * dx + dy * dy + dz * dz < radsum * radsum) request[j] = 1.0;
+    if ((mask[j] & sleepbit) && overlap(x, radius, i, j)) request[j] = 1.0;
   }
+}
+
+/* ----------------------------------------------------------------------
+   does a waker (owned or ghost) overlap owned sleeper j
+------------------------------------------------------------------------- */
+
+bool FixSleep::touched_by_waker(int j)
+{
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *ilist = list->firstneigh[j];
+  for (int ii = 0; ii < list->numneigh[j]; ii++) {
+    const int i = ilist[ii] & NEIGHMASK;
+    if (waker[i] && overlap(x, radius, i, j)) return true;
+  }
+  return false;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSleep::wake_by_touch(int i)
+{
+  set_asleep(i, false);
+  slow[i] = 0.0;
+  changed[i] = update->ntimestep;
+  nwoke_touch++;
 }
 
 /* ----------------------------------------------------------------------
@@ -325,37 +382,60 @@ void FixSleep::pre_force(int /*vflag*/)
   const double speed2 = speed * speed;
 
   const int inum = list->inum;
-  int *ilist = list->ilist;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
 
-  // wakers: awake atoms faster than speed, and every atom outside the group
-  for (int i = 0; i < nall; i++) request[i] = 0.0;
-  if (derived)
-    for (int ii = 0; ii < inum; ii++) {
-      const int i = ilist[ii];
-      if (mask[i] & sleepbit) continue;
-      if ((mask[i] & groupbit) &&
-          v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2] <= speed2)
-        continue;
-      request_touching_sleepers(i);
-    }
-  comm->reverse_comm(this);
-  for (int i = 0; i < nlocal; i++)
-    if (request[i] > 0.0 && (mask[i] & sleepbit)) {
-      set_asleep(i, false);
-      slow[i] = 0.0;
-      changed[i] = step;
-      nwoke_touch++;
-    }
+  // the ghosts take the states their owners left at the last step's end (a
+  // step without reneighboring brings no mask): both sides of a contact
+  // across ranks see the same states, whichever side runs the test
+  comm->forward_comm(this);
 
-  // sleepers touching an atom that changed state for this step
-  for (int i = 0; i < nall; i++) request[i] = 0.0;
+  // wakers: awake atoms faster than speed, and every atom outside the group;
+  // the work of each scan is the neighbors it visits
+  for (int i = 0; i < nall; i++)
+    waker[i] = !(mask[i] & sleepbit) &&
+        (!(mask[i] & groupbit) || v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2] > speed2);
+  double mine[3] = {0.0, 0.0, 0.0}, all[3];    // neighbors of wakers, of sleepers; sleepers
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    if (changed[i] != step) continue;
-    request_touching_sleepers(i);
+    if (waker[i]) mine[0] += numneigh[i];
+    if (mask[i] & sleepbit) {
+      mine[1] += numneigh[i];
+      mine[2] += 1.0;
+    }
   }
-  comm->reverse_comm(this);
-  for (int i = 0; i < nlocal; i++) reref[i] = request[i] > 0.0 || changed[i] == step;
+  MPI_Allreduce(mine, all, 3, MPI_DOUBLE, MPI_SUM, world);
+  const bool anyasleep = all[2] > 0.0;
+
+  if (derived && anyasleep) {
+    const bool by_wakers = scan == SCAN_WAKERS || (scan == SCAN_AUTO && all[0] <= all[1]);
+    if (by_wakers) {
+      for (int i = 0; i < nall; i++) request[i] = 0.0;
+      for (int ii = 0; ii < inum; ii++)
+        if (waker[ilist[ii]]) request_touching_sleepers(ilist[ii]);
+      comm->reverse_comm(this);
+      for (int i = 0; i < nlocal; i++)
+        if (request[i] > 0.0 && (mask[i] & sleepbit)) wake_by_touch(i);
+    } else {
+      // an owned sleeper's full list holds every atom it may touch (ghosts
+      // included): no communication
+      for (int ii = 0; ii < inum; ii++) {
+        const int j = ilist[ii];
+        if ((mask[j] & sleepbit) && touched_by_waker(j)) wake_by_touch(j);
+      }
+    }
+  }
+
+  // sleepers touching an atom that changed state for this step
+  if (anyasleep) {
+    for (int i = 0; i < nall; i++) request[i] = 0.0;
+    for (int ii = 0; ii < inum; ii++) {
+      const int i = ilist[ii];
+      if (changed[i] == step) request_touching_sleepers(i);
+    }
+    comm->reverse_comm(this);
+  }
+  for (int i = 0; i < nlocal; i++) reref[i] = (anyasleep && request[i] > 0.0) || changed[i] == step;
 
   comm->forward_comm(this);
 }
@@ -458,7 +538,7 @@ double FixSleep::compute_vector(int n)
 double FixSleep::memory_usage()
 {
   return (double) atom->nmax * NPERATOM * sizeof(double) +
-      (double) nmax_request * (sizeof(double) + sizeof(int));
+      (double) nmax_request * (sizeof(double) + 2 * sizeof(int));
 }
 
 /* ---------------------------------------------------------------------- */

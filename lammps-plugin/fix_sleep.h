@@ -55,6 +55,7 @@ class FixSleep : public Fix {
   double sleep_time;     // slow and steady this long: asleep
   double force_frac;     // steady, and a sleeper's load unchanged, within this fraction of its weight
   bool speed_set, time_set;
+  int scan;              // side of the contacts the touch test runs over (SCAN_*)
   double gmag;           // |g| of the fix gravity (force per mass units)
   bigint nsleep;         // sleep_time in steps
 
@@ -65,6 +66,7 @@ class FixSleep : public Fix {
   // per atom, owned and ghost, within one step
   double *request;       // wake (pre_force) or re-reference (then) requested by a neighbour
   int *reref;            // take a new reference at this step's end instead of testing
+  int *waker;            // awake and faster than speed, or outside the group: wakes what it touches
   int nmax_request;
 
   class NeighList *list;
@@ -76,6 +78,8 @@ class FixSleep : public Fix {
   void set_asleep(int, bool);
   void grow_request();
   void request_touching_sleepers(int);
+  bool touched_by_waker(int);
+  void wake_by_touch(int);
   void derive_defaults();
   bool derived;          // speed and time known (from the grains once the group holds any)
 };

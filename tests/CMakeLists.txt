@@ -178,6 +178,14 @@ add_test(NAME deck.release_resumes_from_a_file
 set_tests_properties(deck.release_resumes_from_a_file PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 600
   PASS_REGULAR_EXPRESSION "release resume: ok")
 
+# scripts/cpu_samples.sh, the CPU sampler whose lines analysis.compare_runs
+# and analysis.scene_choice read, on a real lmp run of a few seconds
+add_test(NAME scripts.cpu_samples
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cpu_samples_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
+          ${PROJECT_SOURCE_DIR}/scripts ${DECK_OUT}/cpu_samples)
+set_tests_properties(scripts.cpu_samples PROPERTIES TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "samples: [0-9]+ lines, last CPU")
+
 # The timestep override: a number replaces the rule (and a step past the
 # stability bound is warned about, by how much); a negative one is refused.
 # The tiny pour runs 2e-5 s only (a few steps), then stops unsettled.
@@ -212,6 +220,7 @@ set(BAD_DECK_VALUES
   "pour|gap|0.001|ERROR: gap = 0.001: the cell gap must be >= 2 rhi = 0.0065 m"
   "pour|safety|2|ERROR: safety = 2: the stability fraction must be in"
   "pour|sleep|maybe|ERROR: sleep = maybe: give yes or no"
+  "pour|sleep_scan|both|ERROR: sleep_scan = both: give auto, wakers or sleepers"
   "pour|styles|fast|ERROR: styles = fast: give plugin or stock"
   "pour|pair|stock|ERROR: -var pair, walls and rigid are one switch now: -var styles plugin .the default. or stock"
   "pour|walls|cell|ERROR: -var pair, walls and rigid are one switch now"

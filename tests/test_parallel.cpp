@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 namespace {
 
@@ -141,17 +142,25 @@ TEST_F(Parallel, IntruderTrajectoryIsTheSameOnOneAndTwoRanks)
 // fix sleep on 1 and 2 ranks: a layer of grains on the floor falls asleep,
 // then a shell cylinder dropped onto it wakes what it hits (the layer
 // straddles the rank boundary, so sleepers and wakers are ghosts of each
-// other's ranks); the same sleepers, wakes and intruder trajectory.
-TEST_F(Parallel, SleepingGrainsAreTheSameOnOneAndTwoRanks)
+// other's ranks); the same sleepers, wakes and intruder trajectory. The
+// touch test runs over the wakers' or the sleepers' neighbor lists (scan):
+// the same pairs either way, so each pairing of scans gives the same run.
+using ScanPair = std::pair<const char *, const char *>;    // fix sleep's scan on 2 ranks, on 1 rank
+class ParallelSleep : public Parallel, public ::testing::WithParamInterface<ScanPair> {};
+
+TEST_P(ParallelSleep, SleepingGrainsAreTheSameOnOneAndTwoRanks)
 {
   std::vector<std::string> deck = cell(0.04, 0.02, 0.06);
   for (auto &l : deck)
     if (l == "pair_style granular") l = "pair_style granular/hertz/mindlin";
-  deck = deck + LAYER + std::vector<std::string>{"fix sleep grains sleep", "run 15000"} + SHELL +
-         std::vector<std::string>{"thermo_style custom step c_intr[1] c_intr[5] f_sleep[1]", "thermo 500",
-                                  "run 12000"};
-  run(all, deck);
-  run(one, deck);
+  auto with_scan = [&](const char *scan) {
+    const std::string sleep = std::string("fix sleep grains sleep scan ") + scan;
+    return deck + LAYER + std::vector<std::string>{sleep, "run 15000"} + SHELL +
+           std::vector<std::string>{"thermo_style custom step c_intr[1] c_intr[5] f_sleep[1]", "thermo 500",
+                                    "run 12000"};
+  };
+  run(all, with_scan(GetParam().first));
+  run(one, with_scan(GetParam().second));
   auto get = [](LAMMPS_NS::LAMMPS *l, const std::string &v) {
     return l->input->variable->compute_equal(v);
   };
@@ -173,5 +182,13 @@ TEST_F(Parallel, SleepingGrainsAreTheSameOnOneAndTwoRanks)
     EXPECT_NEAR(a, b, rel * std::max(1.0, std::fabs(b))) << v << ": " << a << " " << b;
   }
 }
+
+// 2 ranks, 1 rank: the choice by work, and each fixed side against the other
+INSTANTIATE_TEST_SUITE_P(Scan, ParallelSleep,
+                         ::testing::Values(std::make_pair("auto", "auto"), std::make_pair("sleepers", "wakers"),
+                                           std::make_pair("wakers", "sleepers")),
+                         [](const ::testing::TestParamInfo<ScanPair> &p) {
+                           return std::string(p.param.first) + "_" + p.param.second;
+                         });
 
 }    // namespace

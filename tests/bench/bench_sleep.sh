@@ -4,7 +4,8 @@
 # machine): a release from a bed or from a restart file of a release, or a
 # window of a pour from one of its restart files.
 # Prints each run's CPU seconds (loop time x CPU use, from its log), their
-# ratio and the sleepers at the end; for a release analysis.compare_runs's
+# ratio, each run's Modify time (where the fix's own work is counted) and the
+# sleepers at the end; for a release analysis.compare_runs's
 # NRMSE of z(t) and x(t) and final differences (the run with sleep against
 # the one without), for a pour the grains in and the bed's surface height at
 # the window's end (the same insertion schedule gives the same grains in).
@@ -19,7 +20,9 @@
 #   (scale, seed, E, safety, e_tol, width, N, ...) as -var pairs, as the pour
 #   had them (a restart file does not hold them). SLEEP="-var sleep_time T
 #   -var sleep_force F ..." sets the sleeping run's thresholds (default: fix
-#   sleep's own defaults).
+#   sleep's own defaults). BASE="..." replaces the other run's "-var sleep no"
+#   (BASE="-var sleep yes -var sleep_scan wakers" with SLEEP="-var sleep_scan
+#   auto": the touch test's two scans, which give the same run).
 set -euo pipefail
 . "$(dirname "$0")/common.sh"
 if [ -n "${POUR:-}" ]; then
@@ -39,9 +42,10 @@ out=${BENCH_OUT:-$here/build/bench-sleep}
 mkdir -p "$out"
 cd "$here/inputs"
 declare -A cpu
-for v in sleep nosleep; do
+base=${BASE:--var sleep no}
+for v in sleep base; do
   d="$out/$v"; rm -rf "$d"; mkdir -p "$d"
-  if [ $v = sleep ]; then s=(-var sleep yes ${SLEEP:-}); else s=(-var sleep no); fi
+  if [ $v = sleep ]; then s=(-var sleep yes ${SLEEP:-}); else s=($base); fi
   if [ $deck = pour ]; then
     run=(-in in.pour -var out "$d" -var resume "$pour" -var maxtime "$until" -var restart_every 100000000)
   else
@@ -58,7 +62,7 @@ wait
 # the last value of a thermo column in a log (under its last header)
 column() { awk -v name="$2" '/^ +Step/ {c = 0; for (i = 1; i <= NF; i++) if ($i == name) c = i; next}
                              c && /^ +[0-9]/ {n = $c} END {print n}' "$1"; }
-for v in sleep nosleep; do
+for v in sleep base; do
   log="$out/$v/log.$deck"
   grep -Eq "$ended" "$out/$v/screen" || { echo "bench_sleep: the $v run failed, see $out/$v/screen" >&2; exit 1; }
   # CPU seconds of every run in the log (relaxation and release)
@@ -66,16 +70,19 @@ for v in sleep nosleep; do
 done
 asleep=$(column "$out/sleep/log.$deck" "f_sleep[1]")
 echo "sleeping grains ($(date -u +%Y-%m-%dT%H:%MZ), commit $(git -C "$here" rev-parse --short HEAD), $where, 1 rank each, side by side)"
-echo "  sleep args: ${SLEEP:-the fix defaults}; common: $*"
+echo "  sleep args: ${SLEEP:-the fix defaults}; base: $base; common: $*"
 if [ $deck = pour ]; then
   printf "  %-8s %10s %8s %12s\n" run "CPU s" grains "surface (m)"
-  for v in nosleep sleep; do
+  for v in base sleep; do
     printf "  %-8s %10s %8s %12s\n" $v "${cpu[$v]}" "$(column "$out/$v/log.pour" Atoms)" "$(column "$out/$v/log.pour" "f_pour[3]")"
   done
 else
   printf "  %-8s %10s\n" run "CPU s"
-  printf "  %-8s %10s\n" nosleep "${cpu[nosleep]}" sleep "${cpu[sleep]}"
+  printf "  %-8s %10s\n" base "${cpu[base]}" sleep "${cpu[sleep]}"
 fi
-echo "  CPU ratio (no sleep / sleep): $(py "${cpu[nosleep]}/${cpu[sleep]}"); grains asleep at the end: $asleep"
-[ $deck = release ] && "$HELESHAW_PYTHON" -m analysis.compare_runs "$out/sleep/trajectory.dat" "$out/nosleep/trajectory.dat"
+# the fix's own share: Modify's row of each log's last run
+modify() { grep "^Modify " "$1" | tail -1 | awk -F'|' '{printf "%.1f", $3}'; }
+echo "  Modify (s, average over ranks, last run): base $(modify "$out/base/log.$deck"), sleep $(modify "$out/sleep/log.$deck")"
+echo "  CPU ratio (base / sleep): $(py "${cpu[base]}/${cpu[sleep]}"); grains asleep at the end: $asleep"
+[ $deck = release ] && "$HELESHAW_PYTHON" -m analysis.compare_runs "$out/sleep/trajectory.dat" "$out/base/trajectory.dat"
 exit 0
