@@ -385,19 +385,18 @@ void FixSleep::pre_force(int /*vflag*/)
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
 
-  // the ghosts take the states their owners left at the last step's end (a
-  // step without reneighboring brings no mask): both sides of a contact
-  // across ranks see the same states, whichever side runs the test
-  comm->forward_comm(this);
-
-  // wakers: awake atoms faster than speed, and every atom outside the group;
-  // the work of each scan is the neighbors it visits
-  for (int i = 0; i < nall; i++)
-    waker[i] = !(mask[i] & sleepbit) &&
+  // wakers: awake atoms faster than speed, and every atom outside the group
+  auto is_waker = [&](int i) {
+    return !(mask[i] & sleepbit) &&
         (!(mask[i] & groupbit) || v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2] > speed2);
+  };
+
+  // from the owned atoms (their states are current): each side's work, the
+  // neighbors its scan visits, and the sleepers
   double mine[3] = {0.0, 0.0, 0.0}, all[3];    // neighbors of wakers, of sleepers; sleepers
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
+    waker[i] = is_waker(i);
     if (waker[i]) mine[0] += numneigh[i];
     if (mask[i] & sleepbit) {
       mine[1] += numneigh[i];
@@ -406,6 +405,11 @@ void FixSleep::pre_force(int /*vflag*/)
   }
   MPI_Allreduce(mine, all, 3, MPI_DOUBLE, MPI_SUM, world);
   const bool anyasleep = all[2] > 0.0;
+
+  // the ghosts take the states their owners left at the last step's end (a
+  // step without reneighboring brings no mask): both sides of a contact
+  // across ranks see the same states, whichever side runs the test
+  if (anyasleep) comm->forward_comm(this);
 
   if (derived && anyasleep) {
     const bool by_wakers = scan == SCAN_WAKERS || (scan == SCAN_AUTO && all[0] <= all[1]);
@@ -419,6 +423,7 @@ void FixSleep::pre_force(int /*vflag*/)
     } else {
       // an owned sleeper's full list holds every atom it may touch (ghosts
       // included): no communication
+      for (int i = nlocal; i < nall; i++) waker[i] = is_waker(i);
       for (int ii = 0; ii < inum; ii++) {
         const int j = ilist[ii];
         if ((mask[j] & sleepbit) && touched_by_waker(j)) wake_by_touch(j);
