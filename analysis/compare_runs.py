@@ -9,7 +9,8 @@ of the depth and of the largest lateral displacement at the common end time,
 and how each run ended (claims.record_of). With --samples (lines "unix_time
 name pid cpu_seconds sim_time", as a sampler writes them while both run side
 by side on one machine) it also prints each run's CPU seconds per simulated
-second over the common range of simulated time and their ratio."""
+second over the common range of simulated time and their ratio, as the CPU spent
+over the range (span) and as a least-squares slope through the samples."""
 import argparse
 import sys
 
@@ -35,8 +36,11 @@ def compare(run, ref, until=None):
 
 
 def cpu_per_sim_second(samples, names):
-    """CPU seconds per simulated second of each named run, over the range of
-    simulated time that all of them have passed (a least-squares slope)."""
+    """CPU seconds per simulated second of each named run over the range of
+    simulated time that all of them have passed, two ways: "span", the CPU
+    seconds spent from the range's start to its end (interpolated between
+    samples) over its length, what the runs cost there; and "slope", a
+    least-squares line through the samples, which weights the later ones."""
     rows = {}
     with open(samples) as f:
         for line in f:
@@ -47,14 +51,21 @@ def cpu_per_sim_second(samples, names):
                 rows.setdefault(w[1], []).append((float(w[3]), float(w[4])))
     if set(rows) != set(names):
         raise ValueError(f"{samples}: no samples of {sorted(set(names) - set(rows))}")
+    lo = max(min(s for _, s in r) for r in rows.values())
     hi = min(max(s for _, s in r) for r in rows.values())
     out = {}
     for n, r in rows.items():
         a = np.array([p for p in r if p[1] <= hi])
-        if len(a) < 2:
-            raise ValueError(f"{samples}: fewer than two samples of {n} below {hi} s")
-        out[n] = float(np.polyfit(a[:, 1], a[:, 0], 1)[0])
-    return out, hi
+        if len(a) < 2 or hi <= lo:
+            raise ValueError(f"{samples}: fewer than two samples of {n} between {lo} and {hi} s")
+        if np.any(np.diff(a, axis=0) < 0):
+            # a resumed run's processes count from 0 again, from an earlier time
+            raise ValueError(f"{samples}: the samples of {n} go back in CPU or simulated time "
+                             f"(a resumed run?): compare its lifetimes apart")
+        cpu = lambda t: float(np.interp(t, a[:, 1], a[:, 0]))
+        out[n] = {"span": (cpu(hi) - cpu(lo)) / (hi - lo),
+                  "slope": float(np.polyfit(a[:, 1], a[:, 0], 1)[0])}
+    return out, lo, hi
 
 
 def main(argv=None):
@@ -79,10 +90,11 @@ def main(argv=None):
         if a.samples:
             if not a.names:
                 raise ValueError("--samples needs --names RUN REF")
-            cps, hi = cpu_per_sim_second(a.samples, a.names)
-            r, f = cps[a.names[0]], cps[a.names[1]]
-            print(f"CPU s per simulated s, up to {hi:.4f} s: {a.names[0]} {r:.0f}, {a.names[1]} {f:.0f}; "
-                  f"ratio reference/run {f / r:.2f}")
+            cps, lo, hi = cpu_per_sim_second(a.samples, a.names)
+            for way, over in (("span", f"{lo:.4f} to {hi:.4f} s"), ("slope", f"up to {hi:.4f} s")):
+                r, f = cps[a.names[0]][way], cps[a.names[1]][way]
+                print(f"CPU s per simulated s ({way}), {over}: {a.names[0]} {r:.0f}, "
+                      f"{a.names[1]} {f:.0f}; ratio reference/run {f / r:.2f}")
     except (OSError, ValueError, KeyError) as e:
         print(f"compare_runs: {e}", file=sys.stderr)
         return 2

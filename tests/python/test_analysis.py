@@ -419,8 +419,24 @@ def test_compare_runs_against_a_reference(tmp_path):
     # run A costs 100 CPU s per simulated s, run B 300; B got further
     samples.write_text("# unix_time name pid cpu_s sim_s\n" + "".join(
         f"{k} a 1 {100 * s:.3f} {s}\n{k} b 2 {300 * s:.3f} {s * 1.5}\n" for k, s in enumerate([0.01, 0.02, 0.03])))
-    cps, hi = compare_runs.cpu_per_sim_second(str(samples), ["a", "b"])
-    assert abs(cps["a"] - 100) < 1e-6 and abs(cps["b"] - 200) < 1e-6 and abs(hi - 0.03) < 1e-12
+    cps, lo, hi = compare_runs.cpu_per_sim_second(str(samples), ["a", "b"])
+    assert abs(lo - 0.015) < 1e-12 and abs(hi - 0.03) < 1e-12
+    for way in ("span", "slope"):
+        assert abs(cps["a"][way] - 100) < 1e-6 and abs(cps["b"][way] - 200) < 1e-6
+    # a run that pays 400 CPU s per simulated s up to 0.02 s and 100 after, sampled
+    # three times to 0.02 s and once at 0.04 s: over 0-0.04 s it spends 8 + 2 = 10 CPU s,
+    # 250 per simulated s (span), as a run at 250 throughout does; the least-squares line
+    # through the four samples has the slope 0.215 / 0.000875 = 245.71 (worked by hand)
+    samples.write_text("".join(f"{k} c 1 {400 * s:.3f} {s}\n{k} d 1 {250 * s:.3f} {s}\n"
+                               for k, s in enumerate([0.0, 0.01, 0.02]))
+                       + "3 c 1 10.000 0.04\n3 d 1 10.000 0.04\n")
+    cps, lo, hi = compare_runs.cpu_per_sim_second(str(samples), ["c", "d"])
+    assert abs(cps["c"]["span"] - 250) < 1e-6 and abs(cps["d"]["span"] - 250) < 1e-6
+    assert abs(cps["c"]["slope"] - 245.714) < 1e-3 and abs(cps["d"]["slope"] - 250) < 1e-6
+    # a resumed run (its CPU counted from 0 again) is refused, not fitted
+    samples.write_text("0 e 1 1.0 0.01\n1 e 1 2.0 0.02\n2 e 1 0.5 0.03\n0 f 1 1.0 0.01\n1 f 1 3.0 0.03\n")
+    with pytest.raises(ValueError, match="go back"):
+        compare_runs.cpu_per_sim_second(str(samples), ["e", "f"])
 
 
 def test_snapshots_pick_the_first_the_last_and_their_times(tmp_path):
