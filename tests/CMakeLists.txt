@@ -228,7 +228,7 @@ set(BAD_DECK_VALUES
   "release|rest_by|still|ERROR: rest_by = still: give drift or speed"
   "release|rest_speed|0|ERROR: rest_speed = 0, rest_time = 0.05: give both > 0"
   "release|rest_time|-1|ERROR: rest_speed = 1.0e-3, rest_time = -1: give both > 0"
-  "release|balance|maybe|ERROR: balance = maybe: give yes or no"
+  "release|balance|maybe|ERROR: balance = maybe: give yes, no or auto"
   "release|balance_dims|y|ERROR: balance_dims = y: give x, z or xz"
   "release|balance_sleeper|0|ERROR: balance_shell = 0.06, balance_sleeper = 0: give both > 0")
 foreach(bad ${BAD_DECK_VALUES})

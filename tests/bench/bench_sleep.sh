@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Benchmark: a run with sleeping grains (fix sleep) against the same run
-# without, side by side on two cores (one rank each, so both see the same
-# machine): a release from a bed or from a restart file of a release, or a
-# window of a pour from one of its restart files.
+# without, side by side on two cores, one rank each: a release from a bed or
+# from a restart file of a release, or a window of a pour from one of its
+# restart files.
 # Prints each run's CPU seconds (loop time x CPU use, from its log), their
-# ratio, each run's Modify time (where the fix's own work is counted) and the
-# sleepers at the end; for a release analysis.compare_runs's
-# NRMSE of z(t) and x(t) and final differences (the run with sleep against
-# the one without), for a pour the grains in and the bed's surface height at
+# ratio, each run's Modify time (where the fix's own work is counted), the
+# sleepers at the end, the relaxation's time per step in both (a control of
+# the machine, where the release relaxes its bed first); for a release
+# analysis.compare_runs's NRMSE of z(t) and x(t) and final differences (the
+# run with sleep against the one without), for a pour the grains in and the bed's surface height at
 # the window's end (the same insertion schedule gives the same grains in).
 # usage: tests/bench/bench_sleep.sh BED_DIR [SECONDS] [-var NAME VALUE ...]
 #        POUR=FILE tests/bench/bench_sleep.sh - SECONDS [-var NAME VALUE ...]
@@ -84,5 +85,13 @@ fi
 modify() { grep "^Modify " "$1" | tail -1 | awk -F'|' '{printf "%.1f", $3}'; }
 echo "  Modify (s, average over ranks, last run): base $(modify "$out/base/log.$deck"), sleep $(modify "$out/sleep/log.$deck")"
 echo "  CPU ratio (base / sleep): $(py "${cpu[base]}/${cpu[sleep]}"); grains asleep at the end: $asleep"
+# a release from a bed relaxes it first, the same work in both runs before fix
+# sleep is defined: the machine's control (two processes side by side can run
+# at speeds several per cent apart)
+relax_step() { awk '/^Loop time/ && $9 > 0 {t = $4 / $9} /^relaxed for/ {print t; exit}' "$1"; }
+rb=$(relax_step "$out/base/log.$deck") rs=$(relax_step "$out/sleep/log.$deck")
+if [ -n "$rb" ] && [ -n "$rs" ]; then
+  echo "  relaxation s/step (the control): base $rb, sleep $rs; CPU ratio over the control's: $(py "(${cpu[base]}/${cpu[sleep]})/($rb/$rs)")"
+fi
 [ $deck = release ] && "$HELESHAW_PYTHON" -m analysis.compare_runs "$out/sleep/trajectory.dat" "$out/base/trajectory.dat"
 exit 0
