@@ -99,6 +99,16 @@ add_test(NAME deck.release_ends_on_the_floor
 set_tests_properties(deck.release_ends_on_the_floor PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 300
   ENVIRONMENT "BED_FROM=${DECK_OUT}/tiny;MIN_ROWS=2"
   PASS_REGULAR_EXPRESSION "RELEASE time 0.0010 s .* on_floor 1 ")
+# with sleeping grains the release balances its 2 ranks by default, a
+# sleeper weighing balance_sleeper (0.27) of an awake grain
+add_test(NAME mpi2.deck_release_sleep_balances
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
+          ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/sleep_balance release -var sleep yes
+          -var sleep_time 1e-3 -var sleep_force 10 -var maxtime 0.01)
+set_tests_properties(mpi2.deck_release_sleep_balances PROPERTIES FIXTURES_REQUIRED tiny_bed
+  TIMEOUT 600 PROCESSORS 2
+  ENVIRONMENT "BED_FROM=${DECK_OUT}/tiny;LAUNCH=${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS};LOG_GREP=^balance 1.05 shift x 20 1.02 weight group 2 intruder 0.06 sleep_asleep 0.27;${MPI_TEST_ENV}"
+  PASS_REGULAR_EXPRESSION "deck release: ok")
 foreach(mu 0.9 0.05)
   add_test(NAME deck.release_stiff_mu${mu}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp

@@ -3,7 +3,9 @@
 # usage: deck_test.sh LMP INPUTS_DIR OUT_DIR pour|release [-var ...]
 # BED_FROM=DIR: release into a copy of the bed in DIR (OUT_DIR gets the copy),
 # so several releases can share one bed and run at the same time. MIN_ROWS:
-# the trajectory rows a release must write (default 5).
+# the trajectory rows a release must write (default 5). LAUNCH: a command the
+# run goes through (e.g. "mpiexec -np 2"). LOG_GREP: an extended regex the
+# release's log must match (its first match is printed).
 set -euo pipefail
 lmp=$1 inputs=$2 out=$3 what=$4
 shift 4
@@ -26,13 +28,16 @@ case $what in
   release)
     [ -n "${BED_FROM:-}" ] && cp "$BED_FROM"/bed.restart "$BED_FROM"/bed.params.in "$out"/
     rm -f "$out/trajectory.dat" "$out/release.summary"
-    "$lmp" -in in.release -var bed "$out" -log "$out/log.release" "$@" > /dev/null
+    ${LAUNCH:-} "$lmp" -in in.release -var bed "$out" -log "$out/log.release" "$@" > /dev/null
     test -s "$out/trajectory.dat" || { echo "FAIL: no trajectory.dat"; exit 1; }
     grep -q "^# lammps 20250204 commit [0-9a-f]" "$out/trajectory.dat" || { echo "FAIL: no provenance header"; exit 1; }
     rows=$(grep -vc "^#" "$out/trajectory.dat")
     [ "$rows" -ge "${MIN_ROWS:-5}" ] || { echo "FAIL: only $rows trajectory rows"; exit 1; }
     # 21 columns in every row
     awk '!/^#/ && NF != 21 {bad=1} END {exit bad}' "$out/trajectory.dat" || { echo "FAIL: ragged rows"; exit 1; }
+    if [ -n "${LOG_GREP:-}" ]; then
+      grep -E -m1 "$LOG_GREP" "$out/log.release" || { echo "FAIL: the log does not match $LOG_GREP"; exit 1; }
+    fi
     cat "$out/release.summary"
     ;;
   *) echo "unknown deck $what"; exit 2 ;;
