@@ -8,8 +8,9 @@
 # sleepers at the end, the relaxation's time per step in both (a control of
 # the machine, where the release relaxes its bed first); for a release
 # analysis.compare_runs's NRMSE of z(t) and x(t) and final differences (the
-# run with sleep against the one without), for a pour the grains in and the bed's surface height at
-# the window's end (the same insertion schedule gives the same grains in).
+# run with sleep against the one without), for a pour the grains in and the
+# bed's surface height at the window's end (the same insertion schedule gives
+# the same grains in).
 # usage: tests/bench/bench_sleep.sh BED_DIR [SECONDS] [-var NAME VALUE ...]
 #        POUR=FILE tests/bench/bench_sleep.sh - SECONDS [-var NAME VALUE ...]
 #   BED_DIR: a bed from inputs/in.pour (or in.release -var relax_only yes);
