@@ -37,6 +37,8 @@ for v in asleep awake; do
   grep -q "^relaxed bed: " "$log" || { echo "bench_sleeper_weight: the $v run failed, see $out/$v/screen" >&2; exit 1; }
   # loop time per step of the runs with steps: the relaxation, then the rest
   steps=$(awk '/^Loop time/ && $9 > 0 {print $4 / $9}' "$log")
+  [ "$(echo "$steps" | wc -l)" -ge 2 ] || { echo "bench_sleeper_weight: no relaxation in the $v run" \
+    "(the control): give a mu, E or e other than the bed's" >&2; exit 1; }
   relax[$v]=$(echo "$steps" | tail -2 | head -1) rest[$v]=$(echo "$steps" | tail -1)
 done
 read -r n total < <(awk '/^relaxed bed: / {print $3, $5}' "$out/asleep/log.release")
@@ -53,3 +55,7 @@ echo "  asleep at the rest's end: $n of $total grains (f = $(py "$n/$total"))"
 r="(${rest[asleep]}/${rest[awake]})/(${relax[asleep]}/${relax[awake]})"
 echo "  rest ratio (asleep / awake), over the relaxation's: $(py "$r")"
 echo "  weight of a sleeper (awake 1): $(py "1 - (1 - $r) / ($n/$total)")"
+# w comes from a difference of two times over f: it needs an even machine and
+# most of the bed asleep (a small bed's steps are too short to time well)
+"$HELESHAW_PYTHON" -c "import sys; sys.exit(abs(${relax[asleep]}/${relax[awake]} - 1) > 0.05 or $n/$total < 0.5)" ||
+  echo "  WARNING: the control differs by more than 5 % or fewer than half the grains sleep: w is not measured; use a larger bed, nothing else running"
