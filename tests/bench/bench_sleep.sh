@@ -86,10 +86,9 @@ fi
 modify() { grep "^Modify " "$1" | tail -1 | awk -F'|' '{printf "%.1f", $3}'; }
 echo "  Modify (s, average over ranks, last run): base $(modify "$out/base/log.$deck"), sleep $(modify "$out/sleep/log.$deck")"
 echo "  CPU ratio (base / sleep): $(py "${cpu[base]}/${cpu[sleep]}"); grains asleep at the end: $asleep"
-# a release from a bed relaxes it first, the same work in both runs before fix
-# sleep is defined: the machine's control (two processes side by side can run
-# at speeds several per cent apart)
-relax_step() { awk '/^Loop time/ && $9 > 0 {t = $4 / $9} /^relaxed for/ {print t; exit}' "$1"; }
+# a release from a bed relaxes it first, before fix sleep is defined: the
+# machine's control (two processes side by side can run at speeds several per
+# cent apart)
 rb=$(relax_step "$out/base/log.$deck") rs=$(relax_step "$out/sleep/log.$deck")
 if [ -n "$rb" ] && [ -n "$rs" ]; then
   echo "  relaxation s/step (the control): base $rb, sleep $rs; CPU ratio over the control's: $(py "(${cpu[base]}/${cpu[sleep]})/($rb/$rs)")"

@@ -35,11 +35,10 @@ declare -A relax rest
 for v in asleep awake; do
   log="$out/$v/log.release"
   grep -q "^relaxed bed: " "$log" || { echo "bench_sleeper_weight: the $v run failed, see $out/$v/screen" >&2; exit 1; }
-  # loop time per step of the runs with steps: the relaxation, then the rest
-  steps=$(awk '/^Loop time/ && $9 > 0 {print $4 / $9}' "$log")
-  [ "$(echo "$steps" | wc -l)" -ge 2 ] || { echo "bench_sleeper_weight: no relaxation in the $v run" \
+  # the relaxation (the control), then the rest: the log's last run
+  relax[$v]=$(relax_step "$log") rest[$v]=$(per_step "$log")
+  [ -n "${relax[$v]}" ] || { echo "bench_sleeper_weight: no relaxation in the $v run" \
     "(the control): give a mu, E or e other than the bed's" >&2; exit 1; }
-  relax[$v]=$(echo "$steps" | tail -2 | head -1) rest[$v]=$(echo "$steps" | tail -1)
 done
 read -r n total < <(awk '/^relaxed bed: / {print $3, $5}' "$out/asleep/log.release")
 [ "$(awk '/^relaxed bed: / {print $3}' "$out/awake/log.release")" = 0 ] ||
