@@ -223,7 +223,11 @@ void FixSleep::init()
                  id, fix->id, fix->style);
   }
 
-  neighbor->add_request(this, NeighConst::REQ_FULL);
+  // a full list of pairs within their radii sum plus the skin (the pair
+  // style's kind): every pair that may touch, a third of the pairs a list to
+  // the largest grains' cutoff holds when radii spread 1-3 (LAMMPS 4Feb2025
+  // cannot derive the pair style's half list of this kind from it)
+  neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_SIZE);
   derive_defaults();
 }
 
