@@ -439,6 +439,38 @@ def test_compare_runs_against_a_reference(tmp_path):
         compare_runs.cpu_per_sim_second(str(samples), ["e", "f"])
 
 
+def test_realizations_compare_means_against_two_standard_errors(tmp_path):
+    from analysis import realizations
+    head = ("# lammps 20250204 commit x scale tiny seed 1 mu 0.5\n"
+            "# time xcm ycm zcm horizontal penetration vx vy vz angle omega gap fwall_x fwall_y fwall_z "
+            "fgrain_x fgrain_y fgrain_z ntouch rest ffloor_z\n")
+
+    def traj(name, t, z, x):
+        p = tmp_path / name
+        p.write_text(head + "".join(" ".join(str(v) for v in [ti, 0, 0, 0, xi, zi] + [0] * 12 + [0, 0, 0]) + "\n"
+                                    for ti, zi, xi in zip(t, z, x)))
+        return readers.read_trajectory(str(p))
+    t = np.linspace(0, 0.1, 101)
+    # depth k t, lateral rising to its largest value at 0.05 s and falling back
+    bump = lambda top: top * (1.0 - np.abs(t - 0.05) / 0.05)
+    runs = [traj(f"a{k}.dat", t, k * t, bump(0.001 * k)) for k in (10, 12, 14)]
+    # one of the other group stops at 0.08 s: every group is read at 0.08 s
+    against = [traj("b0.dat", t[:81], 10 * t[:81], bump(0.010)), traj("b1.dat", t, 10 * t, bump(0.010))]
+    recs, t_end = realizations.records_at(runs + against, until=0.09)
+    assert abs(t_end - 0.08) < 1e-12
+    assert [round(r["depth"], 12) for r in recs] == [0.8, 0.96, 1.12, 0.8, 0.8]
+    assert [round(r["xmax"], 12) for r in recs] == [0.010, 0.012, 0.014, 0.010, 0.010]
+    d = realizations.compare_groups(recs[:3], recs[3:])
+    # depths 0.80, 0.96, 1.12 (sd 0.16) against 0.80, 0.80 (sd 0): difference 0.16,
+    # bound 2 * 0.16 / sqrt(3) = 0.185 (worked by hand); lateral the same in thousandths
+    assert abs(d["depth"][0] - 0.16) < 1e-12 and abs(d["depth"][1] - 0.32 / np.sqrt(3)) < 1e-12
+    assert abs(d["xmax"][0] - 0.002) < 1e-12 and abs(d["xmax"][1] - 0.004 / np.sqrt(3)) < 1e-12
+    with pytest.raises(ValueError, match="two realizations"):
+        realizations.compare_groups(recs[:3], recs[3:4])
+    assert realizations.main(["--until", "0.09", "--runs", str(tmp_path / "a10.dat"),
+                              "--against", str(tmp_path / "b0.dat"), str(tmp_path / "b1.dat")]) == 2
+
+
 def test_snapshots_pick_the_first_the_last_and_their_times(tmp_path):
     # a run directory as in.release -var snapshots yes leaves it: frames every
     # 1000 steps of dt 1e-5 s (0.01 s) from step 0, and snap.end.png at the

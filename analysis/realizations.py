@@ -1,0 +1,80 @@
+"""Realizations of one release against realizations of another: is the difference real?
+
+usage: python -m analysis.realizations --until T --runs TRAJ... --against TRAJ...
+
+Each trajectory is one realization of a release (the same bed and parameters,
+another rank count, decomposition or seed: round-off or the seed moves the
+result). For each group, at the time T every trajectory reached (the largest
+row time not after T that all share): the depth (penetration) there and the
+largest lateral displacement (horizontal) up to it, their mean and standard
+deviation. Then the difference of the means, runs minus against, with the
+bound of two standard errors of the difference, 2 sqrt(s1^2/n1 + s2^2/n2)
+(about 95 %, analysis.claims's rule): within the bound the groups cannot be
+told apart. Each group needs two trajectories at least."""
+import argparse
+import sys
+
+import numpy as np
+
+from analysis import claims, readers
+
+
+def records_at(trajectories, until):
+    """{'depth', 'xmax'} of each trajectory at the common time not after `until`,
+    and that time."""
+    ends = [float(tr["time"][tr["time"] <= until][-1]) if np.any(tr["time"] <= until) else -np.inf
+            for tr in trajectories]
+    t_end = min(ends)
+    if not np.isfinite(t_end):
+        raise ValueError(f"a trajectory has no row at or before {until} s")
+    recs = []
+    for tr in trajectories:
+        m = tr["time"] <= t_end
+        recs.append({"depth": float(np.interp(t_end, tr["time"], tr["penetration"])),
+                     "xmax": float(np.max(tr["horizontal"][m]))})
+    return recs, t_end
+
+
+def compare_groups(runs, against):
+    """{key: (difference of the means, its bound)} for depth and xmax; each group
+    a list of records_at's records, two at least."""
+    if len(runs) < 2 or len(against) < 2:
+        raise ValueError("each group needs two realizations at least (a standard deviation)")
+    out = {}
+    for key in ("depth", "xmax"):
+        d, se = claims._diff(runs, against, key)
+        out[key] = (d, 2.0 * se)
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="python -m analysis.realizations", description=__doc__.splitlines()[0])
+    ap.add_argument("--until", type=float, required=True, help="compare at this time (s), or the last before it")
+    ap.add_argument("--runs", nargs="+", required=True)
+    ap.add_argument("--against", nargs="+", required=True)
+    a = ap.parse_args(argv)
+    try:
+        groups = {name: [readers.read_trajectory(p) for p in paths]
+                  for name, paths in (("runs", a.runs), ("against", a.against))}
+        recs, t_end = records_at(groups["runs"] + groups["against"], a.until)
+        runs, against = recs[:len(a.runs)], recs[len(a.runs):]
+        print(f"at {t_end:.4f} s (depth) and up to it (largest lateral displacement), mm:")
+        for name, rs, paths in (("runs", runs, a.runs), ("against", against, a.against)):
+            for r, p in zip(rs, paths):
+                print(f"  {name:8s} depth {1e3 * r['depth']:8.2f}  lateral {1e3 * r['xmax']:7.2f}  {p}")
+            for key, label in (("depth", "depth"), ("xmax", "lateral")):
+                v = 1e3 * np.array([r[key] for r in rs])
+                sd = v.std(ddof=1) if len(v) > 1 else float("nan")
+                print(f"  {name:8s} {label:7s} mean {v.mean():8.2f}  sd {sd:5.2f}  n {len(v)}")
+        for key, (d, bound) in compare_groups(runs, against).items():
+            label = "depth" if key == "depth" else "lateral"
+            verdict = "within" if abs(d) <= bound else "past"
+            print(f"{label}: runs - against {1e3 * d:+.2f} mm, bound {1e3 * bound:.2f} mm: {verdict}")
+    except (OSError, ValueError, KeyError) as e:
+        print(f"realizations: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
