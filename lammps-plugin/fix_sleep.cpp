@@ -223,11 +223,10 @@ void FixSleep::init()
                  id, fix->id, fix->style);
   }
 
-  // a full list of pairs within their radii sum plus the skin (the pair
-  // style's kind): every pair that may touch, a third of the pairs a list to
-  // the largest grains' cutoff holds when radii spread 1-3 (LAMMPS 4Feb2025
-  // cannot derive the pair style's half list of this kind from it)
-  neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_SIZE);
+  // a full list to the largest grains' cutoff, not of the size kind: LAMMPS
+  // 4Feb2025 would take a full size list as the parent of other size lists
+  // (compute contact/atom's), a derivation it cannot build
+  neighbor->add_request(this, NeighConst::REQ_FULL);
   derive_defaults();
 }
 

@@ -203,6 +203,26 @@ TEST_F(SleepTest, RestartKeepsTheSleepState)
                        {"state", "x", "v"});
 }
 
+// Beside a compute with a neighbor list of its own (contact/atom, as in.pour's
+// bed summary uses) the fix's full list leaves LAMMPS a list it can build, and
+// the contacts counted are the overlapping pairs of the settled pile.
+TEST_F(SleepTest, WorksBesideAComputeWithItsOwnNeighborList)
+{
+  pile("fix sleep all sleep");
+  cmds({"compute contacts all contact/atom", "compute ncontacts all reduce sum c_contacts", "run 0 post no"});
+  auto x = gather("x", 3), r = gather("radius", 1);
+  int overlapping = 0;
+  for (size_t i = 0; i < r.size(); i++)
+    for (size_t j = i + 1; j < r.size(); j++) {
+      double d2 = 0.0;
+      for (int c = 0; c < 3; c++) d2 += (x[3 * i + c] - x[3 * j + c]) * (x[3 * i + c] - x[3 * j + c]);
+      if (d2 <= (r[i] + r[j]) * (r[i] + r[j])) overlapping++;    // contact/atom's test
+    }
+  EXPECT_GT(overlapping, 0);
+  // each contact counted at both of its grains
+  EXPECT_EQ(evaluate("c_ncontacts"), 2.0 * overlapping);
+}
+
 class SleepErrorTest : public LammpsTest, public ::testing::WithParamInterface<BadInput> {};
 
 TEST_P(SleepErrorTest, BadInputIsRefusedNamingTheKeyword)
