@@ -188,6 +188,15 @@ add_test(NAME deck.release_resumes_from_a_file
 set_tests_properties(deck.release_resumes_from_a_file PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 600
   PASS_REGULAR_EXPRESSION "release resume: ok")
 
+# the same with balance yes (as sleep yes turns it on): balance initializes
+# LAMMPS, which must not drop the compute's release state from the file
+add_test(NAME deck.release_resumes_with_balance
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/release_resume_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
+          ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/release_resume_balance ${DECK_OUT}/tiny ${HELESHAW_PYTHON}
+          -var balance yes)
+set_tests_properties(deck.release_resumes_with_balance PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "release resume: ok")
+
 # scripts/cpu_samples.sh, the CPU sampler whose lines analysis.compare_runs
 # and analysis.scene_choice read, on a real lmp run of a few seconds
 add_test(NAME scripts.cpu_samples

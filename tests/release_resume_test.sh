@@ -3,16 +3,20 @@
 # and resumed from that file gives the trajectory of the same release run
 # through; the reader (analysis.readers) keeps the resumed rows. Bad values
 # of resume and restart_dt are refused with a message.
-# usage: release_resume_test.sh LMP INPUTS_DIR OUT_DIR BED_DIR PYTHON
+# usage: release_resume_test.sh LMP INPUTS_DIR OUT_DIR BED_DIR PYTHON [-var ...]
+# (the -var pairs go to every release: -var balance yes runs a balance, which
+# initializes LAMMPS, before the compute that reads its state from the file)
 set -uo pipefail
 lmp=$1 inputs=$2 out=$3 bed=$(cd "$4" && pwd) python=$5
+shift 5
 here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$out"
 mkdir -p "$out/through" "$out/cut"
 out=$(cd "$out" && pwd)
 cd "$inputs"
 fail() { echo "FAIL: $*"; exit 1; }
-release() { "$lmp" -in in.release -var bed "$bed" -var scale tiny -log none "$@"; }
+extra=("$@")
+release() { "$lmp" -in in.release -var bed "$bed" -var scale tiny -log none "$@" "${extra[@]}"; }
 
 # 1. run through to 0.03 s; 2. cut at 0.015 s (restart file .a at 0.01 s);
 # 3. resume from .a to 0.03 s: rows 0.01-0.015 s are written twice
