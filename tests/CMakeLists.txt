@@ -91,6 +91,13 @@ add_test(NAME deck.pour_tiny
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
           ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/tiny pour -var scale tiny -var seed 1)
 set_tests_properties(deck.pour_tiny PROPERTIES FIXTURES_SETUP tiny_bed TIMEOUT 600)
+# a bed relaxed to another mu (in.release -var relax_only yes) is written
+# with its packing and coordination, as a poured one
+add_test(NAME deck.relax_only_writes_the_bed
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
+          ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/relaxed relax -var mu 0.3)
+set_tests_properties(deck.relax_only_writes_the_bed PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 300
+  ENVIRONMENT "BED_FROM=${DECK_OUT}/tiny" PASS_REGULAR_EXPRESSION "deck relax: ok")
 # a release ends once the intruder's bottom is within floor_gap of the floor:
 # the tiny bed is 16 mm deep, so 20 mm ends it at the first check (1 ms)
 add_test(NAME deck.release_ends_on_the_floor

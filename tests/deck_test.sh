@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Run a deck through the project's lmp wrapper and check what it must leave.
-# usage: deck_test.sh LMP INPUTS_DIR OUT_DIR pour|release [-var ...]
+# usage: deck_test.sh LMP INPUTS_DIR OUT_DIR pour|release|relax [-var ...]
+# (relax: in.release -var relax_only yes, the bed relaxed and written anew)
 # BED_FROM=DIR: release into a copy of the bed in DIR (OUT_DIR gets the copy),
 # so several releases can share one bed and run at the same time. MIN_ROWS:
 # the trajectory rows a release must write (default 5). LAUNCH: a command the
@@ -24,6 +25,17 @@ case $what in
     awk '{for (i = 1; i < NF; i++) if ($i == "coordination") z = $(i+1)} END {exit !(z > 1 && z < 12)}' \
       "$out/bed.summary" || { echo "FAIL: coordination outside (1, 12)"; cat "$out/bed.summary"; exit 1; }
     grep -q "lammps 20250204" "$out/bed.summary" || { echo "FAIL: no LAMMPS version in summary"; exit 1; }
+    ;;
+  relax)
+    cp "$BED_FROM"/bed.restart "$BED_FROM"/bed.params.in "$out"/
+    "$lmp" -in in.release -var bed "$out" -var out "$out" -var relax_only yes -log "$out/log.relax" "$@" > /dev/null
+    grep -q "^# bed parameters, written by in.release -var relax_only yes" "$out/bed.params.in" \
+      || { echo "FAIL: the relaxed bed's parameters not written"; exit 1; }
+    grep -E "^BED grains [0-9]+ height 0\.[0-9]+ m packing 0\.[0-9]+ coordination [0-9.]+ ke [0-9.e+-]+ J walltime" "$out/bed.summary" \
+      || { echo "FAIL: bad bed.summary"; cat "$out/bed.summary"; exit 1; }
+    # the bounds of the poured bed's coordination (above)
+    awk '{for (i = 1; i < NF; i++) if ($i == "coordination") z = $(i+1)} END {exit !(z > 1 && z < 12)}' \
+      "$out/bed.summary" || { echo "FAIL: coordination outside (1, 12)"; cat "$out/bed.summary"; exit 1; }
     ;;
   release)
     [ -n "${BED_FROM:-}" ] && cp "$BED_FROM"/bed.restart "$BED_FROM"/bed.params.in "$out"/
