@@ -394,17 +394,21 @@ def test_error_vs_cost_plot(tmp_path):
 
 # --- compare_runs ----------------------------------------------------------------
 
-def test_compare_runs_against_a_reference(tmp_path):
-    from analysis import compare_runs
+def trajectory_of(path, t, z, x):
+    """A trajectory file with penetration z(t) and horizontal x(t), the rest 0, read back."""
     head = ("# lammps 20250204 commit x scale tiny seed 1 mu 0.5\n"
             "# time xcm ycm zcm horizontal penetration vx vy vz angle omega gap fwall_x fwall_y fwall_z "
             "fgrain_x fgrain_y fgrain_z ntouch rest ffloor_z\n")
+    path.write_text(head + "".join(" ".join(str(v) for v in [ti, 0, 0, 0, xi, zi] + [0] * 12 + [0, 0, 0]) + "\n"
+                                   for ti, zi, xi in zip(t, z, x)))
+    return readers.read_trajectory(str(path))
+
+
+def test_compare_runs_against_a_reference(tmp_path):
+    from analysis import compare_runs
 
     def traj(name, t, z, x):
-        p = tmp_path / name
-        p.write_text(head + "".join(" ".join(str(v) for v in [ti, 0, 0, 0, xi, zi] + [0] * 12 + [0, 0, 0]) + "\n"
-                                    for ti, zi, xi in zip(t, z, x)))
-        return readers.read_trajectory(str(p))
+        return trajectory_of(tmp_path / name, t, z, x)
     t = np.linspace(0, 0.1, 101)
     ref = traj("ref.dat", t, 0.5 * t, 0.1 * t)
     same = compare_runs.compare(traj("same.dat", t, 0.5 * t, 0.1 * t), ref)
@@ -441,15 +445,9 @@ def test_compare_runs_against_a_reference(tmp_path):
 
 def test_realizations_compare_means_against_two_standard_errors(tmp_path):
     from analysis import realizations
-    head = ("# lammps 20250204 commit x scale tiny seed 1 mu 0.5\n"
-            "# time xcm ycm zcm horizontal penetration vx vy vz angle omega gap fwall_x fwall_y fwall_z "
-            "fgrain_x fgrain_y fgrain_z ntouch rest ffloor_z\n")
 
     def traj(name, t, z, x):
-        p = tmp_path / name
-        p.write_text(head + "".join(" ".join(str(v) for v in [ti, 0, 0, 0, xi, zi] + [0] * 12 + [0, 0, 0]) + "\n"
-                                    for ti, zi, xi in zip(t, z, x)))
-        return readers.read_trajectory(str(p))
+        return trajectory_of(tmp_path / name, t, z, x)
     t = np.linspace(0, 0.1, 101)
     # depth k t, lateral rising to its largest value at 0.05 s and falling back
     bump = lambda top: top * (1.0 - np.abs(t - 0.05) / 0.05)
