@@ -5,9 +5,9 @@ usage: python -m analysis.realizations --until T --runs TRAJ... --against TRAJ..
 Each trajectory is one realization of a release (the same bed and parameters,
 another rank count, decomposition or seed: round-off or the seed moves the
 result). For each group, at the time T every trajectory reached (the largest
-row time not after T that all share): the depth (penetration) there and the
-largest lateral displacement (horizontal) up to it, their mean and standard
-deviation. Then the difference of the means, runs minus against, with the
+row time not after T that all share): the depth (penetration) and the
+rotation (angle) there and the largest lateral displacement (horizontal) up
+to it, their mean and standard deviation. Then the difference of the means, runs minus against, with the
 bound of two standard errors of the difference, 2 sqrt(s1^2/n1 + s2^2/n2)
 (about 95 %, analysis.claims's rule): within the bound the groups cannot be
 told apart. Each group needs two trajectories at least."""
@@ -18,10 +18,13 @@ import numpy as np
 
 from analysis import claims, readers
 
+# record key: (label, printed unit, factor from SI)
+QUANTITIES = {"depth": ("depth", "mm", 1e3), "xmax": ("lateral", "mm", 1e3), "angle": ("angle", "rad", 1.0)}
+
 
 def records_at(trajectories, until):
-    """{'depth', 'xmax'} of each trajectory at the common time not after `until`,
-    and that time."""
+    """{'depth', 'xmax', 'angle'} of each trajectory at the common time not after
+    `until`, and that time."""
     ends = [float(tr["time"][tr["time"] <= until][-1]) if np.any(tr["time"] <= until) else -np.inf
             for tr in trajectories]
     t_end = min(ends)
@@ -31,17 +34,18 @@ def records_at(trajectories, until):
     for tr in trajectories:
         m = tr["time"] <= t_end
         recs.append({"depth": float(np.interp(t_end, tr["time"], tr["penetration"])),
-                     "xmax": float(np.max(tr["horizontal"][m]))})
+                     "xmax": float(np.max(tr["horizontal"][m])),
+                     "angle": float(np.interp(t_end, tr["time"], tr["angle"]))})
     return recs, t_end
 
 
 def compare_groups(runs, against):
-    """{key: (difference of the means, its bound)} for depth and xmax; each group
-    a list of records_at's records, two at least."""
+    """{key: (difference of the means, its bound)} for depth, xmax and angle;
+    each group a list of records_at's records, two at least."""
     if len(runs) < 2 or len(against) < 2:
         raise ValueError("each group needs two realizations at least (a standard deviation)")
     out = {}
-    for key in ("depth", "xmax"):
+    for key in QUANTITIES:
         d, se = claims._diff(runs, against, key)
         out[key] = (d, 2.0 * se)
     return out
@@ -58,18 +62,19 @@ def main(argv=None):
                   for name, paths in (("runs", a.runs), ("against", a.against))}
         recs, t_end = records_at(groups["runs"] + groups["against"], a.until)
         runs, against = recs[:len(a.runs)], recs[len(a.runs):]
-        print(f"at {t_end:.4f} s (depth) and up to it (largest lateral displacement), mm:")
+        print(f"at {t_end:.4f} s (depth, angle) and up to it (largest lateral displacement):")
         for name, rs, paths in (("runs", runs, a.runs), ("against", against, a.against)):
             for r, p in zip(rs, paths):
-                print(f"  {name:8s} depth {1e3 * r['depth']:8.2f}  lateral {1e3 * r['xmax']:7.2f}  {p}")
-            for key, label in (("depth", "depth"), ("xmax", "lateral")):
-                v = 1e3 * np.array([r[key] for r in rs])
+                print(f"  {name:8s} depth {1e3 * r['depth']:8.2f} mm  lateral {1e3 * r['xmax']:7.2f} mm  "
+                      f"angle {r['angle']:+.3f} rad  {p}")
+            for key, (label, unit, k) in QUANTITIES.items():
+                v = k * np.array([r[key] for r in rs])
                 sd = v.std(ddof=1) if len(v) > 1 else float("nan")
-                print(f"  {name:8s} {label:7s} mean {v.mean():8.2f}  sd {sd:5.2f}  n {len(v)}")
+                print(f"  {name:8s} {label:7s} mean {v.mean():8.3f}  sd {sd:6.3f} {unit}  n {len(v)}")
         for key, (d, bound) in compare_groups(runs, against).items():
-            label = "depth" if key == "depth" else "lateral"
+            label, unit, k = QUANTITIES[key]
             verdict = "within" if abs(d) <= bound else "past"
-            print(f"{label}: runs - against {1e3 * d:+.2f} mm, bound {1e3 * bound:.2f} mm: {verdict}")
+            print(f"{label}: runs - against {k * d:+.3f} {unit}, bound {k * bound:.3f} {unit}: {verdict}")
     except (OSError, ValueError, KeyError) as e:
         print(f"realizations: {e}", file=sys.stderr)
         return 2

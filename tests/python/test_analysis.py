@@ -463,6 +463,8 @@ def test_realizations_compare_means_against_two_standard_errors(tmp_path):
     # bound 2 * 0.16 / sqrt(3) = 0.185 (worked by hand); lateral the same in thousandths
     assert abs(d["depth"][0] - 0.16) < 1e-12 and abs(d["depth"][1] - 0.32 / np.sqrt(3)) < 1e-12
     assert abs(d["xmax"][0] - 0.002) < 1e-12 and abs(d["xmax"][1] - 0.004 / np.sqrt(3)) < 1e-12
+    # the trajectories' angles are all 0: no difference, no scatter
+    assert d["angle"] == (0.0, 0.0)
     with pytest.raises(ValueError, match="two realizations"):
         realizations.compare_groups(recs[:3], recs[3:4])
     assert realizations.main(["--until", "0.09", "--runs", str(tmp_path / "a10.dat"),
