@@ -58,9 +58,7 @@ def main(argv=None):
     ap.add_argument("--against", nargs="+", required=True)
     a = ap.parse_args(argv)
     try:
-        groups = {name: [readers.read_trajectory(p) for p in paths]
-                  for name, paths in (("runs", a.runs), ("against", a.against))}
-        recs, t_end = records_at(groups["runs"] + groups["against"], a.until)
+        recs, t_end = records_at([readers.read_trajectory(p) for p in a.runs + a.against], a.until)
         runs, against = recs[:len(a.runs)], recs[len(a.runs):]
         print(f"at {t_end:.4f} s (depth, angle) and up to it (largest lateral displacement):")
         for name, rs, paths in (("runs", runs, a.runs), ("against", against, a.against)):

@@ -11,19 +11,23 @@ set -euo pipefail
 lmp=$1 inputs=$2 out=$3 what=$4
 shift 4
 mkdir -p "$out"
+# a poured or relaxed bed's summary line: its fields, and a coordination
+# (grain-grain contacts per grain) above 1 in a settled bed of more than a
+# layer (every grain rests on others or on the floor, most on others) and below
+# 12 (a random frictional packing has about 4-6, even of the paper's 1-3.25 mm radii)
+check_bed_summary() {
+  grep -E "^BED grains [0-9]+ height 0\.[0-9]+ m packing 0\.[0-9]+ coordination [0-9.]+ ke [0-9.e+-]+ J walltime" "$out/bed.summary" \
+    || { echo "FAIL: bad bed.summary"; cat "$out/bed.summary"; exit 1; }
+  awk '{for (i = 1; i < NF; i++) if ($i == "coordination") z = $(i+1)} END {exit !(z > 1 && z < 12)}' \
+    "$out/bed.summary" || { echo "FAIL: coordination outside (1, 12)"; cat "$out/bed.summary"; exit 1; }
+}
 cd "$inputs"
 case $what in
   pour)
     rm -f "$out/bed.restart" "$out/bed.summary"
     "$lmp" -in in.pour -var out "$out" -log "$out/log.pour" "$@" > /dev/null
     test -s "$out/bed.restart" || { echo "FAIL: no bed.restart"; exit 1; }
-    grep -E "^BED grains [0-9]+ height 0\.[0-9]+ m packing 0\.[0-9]+ coordination [0-9.]+ ke [0-9.e+-]+ J walltime" "$out/bed.summary" \
-      || { echo "FAIL: bad bed.summary"; cat "$out/bed.summary"; exit 1; }
-    # grain-grain contacts per grain: above 1 in a settled bed of more than a
-    # layer (every grain rests on others or on the floor, most on others), below
-    # 12 (a random frictional packing has about 4-6, even of the paper's 1-3.25 mm radii)
-    awk '{for (i = 1; i < NF; i++) if ($i == "coordination") z = $(i+1)} END {exit !(z > 1 && z < 12)}' \
-      "$out/bed.summary" || { echo "FAIL: coordination outside (1, 12)"; cat "$out/bed.summary"; exit 1; }
+    check_bed_summary
     grep -q "lammps 20250204" "$out/bed.summary" || { echo "FAIL: no LAMMPS version in summary"; exit 1; }
     ;;
   relax)
@@ -31,11 +35,7 @@ case $what in
     "$lmp" -in in.release -var bed "$out" -var out "$out" -var relax_only yes -log "$out/log.relax" "$@" > /dev/null
     grep -q "^# bed parameters, written by in.release -var relax_only yes" "$out/bed.params.in" \
       || { echo "FAIL: the relaxed bed's parameters not written"; exit 1; }
-    grep -E "^BED grains [0-9]+ height 0\.[0-9]+ m packing 0\.[0-9]+ coordination [0-9.]+ ke [0-9.e+-]+ J walltime" "$out/bed.summary" \
-      || { echo "FAIL: bad bed.summary"; cat "$out/bed.summary"; exit 1; }
-    # the bounds of the poured bed's coordination (above)
-    awk '{for (i = 1; i < NF; i++) if ($i == "coordination") z = $(i+1)} END {exit !(z > 1 && z < 12)}' \
-      "$out/bed.summary" || { echo "FAIL: coordination outside (1, 12)"; cat "$out/bed.summary"; exit 1; }
+    check_bed_summary
     ;;
   release)
     [ -n "${BED_FROM:-}" ] && cp "$BED_FROM"/bed.restart "$BED_FROM"/bed.params.in "$out"/
