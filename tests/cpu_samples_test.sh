@@ -28,6 +28,10 @@ DECK
 cd "$work"
 "$lmp" -in in.melt -var out "$run" -log none -screen none &
 pid=$!
+# the sampler stops at once if no lmp process writes to the run: start it
+# once the run is there (its trajectory file), not while the launch is still
+# on its way to exec lmp (a race a loaded machine loses)
+for _ in $(seq 300); do [ -s "$run/trajectory.dat" ] && break; sleep 0.1; done
 "$scripts/cpu_samples.sh" -i 1 -o "$work/samples.txt" "$run" "$work/absent" &
 sampler=$!
 wait $pid
