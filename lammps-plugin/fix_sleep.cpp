@@ -11,7 +11,7 @@
 
    A grain of the group that has been slow (speed and the surface speed of
    its spin, |omega| r, below v) and steady (net force below f of its
-   weight) for t falls asleep: it joins the group ID_asleep, its velocity,
+   weight) for t, and that no waker (see below) touches, falls asleep: it joins the group ID_asleep, its velocity,
    angular velocity, force and torque are zeroed at every step's end, so
    the integrator leaves it where it is (x + dt*0 is x), pair
    granular/hertz/mindlin skips every pair of two sleepers (their history
@@ -78,7 +78,8 @@ enum { SCAN_AUTO, SCAN_WAKERS, SCAN_SLEEPERS };
 FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), speed(0.0), sleep_time(0.0), force_frac(0.1), speed_set(false),
     time_set(false), scan(SCAN_AUTO), gmag(0.0), nsleep(1), slow(nullptr), fref(nullptr),
-    changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), nmax_request(0),
+    changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), touches_waker(nullptr),
+    nmax_request(0),
     list(nullptr), nfell(0), nwoke_touch(0), nwoke_force(0), derived(false)
 {
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag || !atom->rmass_flag)
@@ -158,6 +159,7 @@ FixSleep::~FixSleep()
   memory->destroy(request);
   memory->destroy(reref);
   memory->destroy(waker);
+  memory->destroy(touches_waker);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -307,9 +309,11 @@ void FixSleep::grow_request()
     memory->destroy(request);
     memory->destroy(reref);
     memory->destroy(waker);
+    memory->destroy(touches_waker);
     memory->create(request, nmax_request, "sleep:request");
     memory->create(reref, nmax_request, "sleep:reref");
     memory->create(waker, nmax_request, "sleep:waker");
+    memory->create(touches_waker, nmax_request, "sleep:touches_waker");
   }
 }
 
@@ -342,7 +346,7 @@ void FixSleep::request_touching_sleepers(int i)
 }
 
 /* ----------------------------------------------------------------------
-   does a waker (owned or ghost) overlap owned sleeper j
+   does a waker (owned or ghost) overlap owned atom j
 ------------------------------------------------------------------------- */
 
 bool FixSleep::touched_by_waker(int j)
@@ -395,24 +399,33 @@ void FixSleep::pre_force(int /*vflag*/)
   };
 
   // from the owned atoms (their states are current): each side's work, the
-  // neighbors its scan visits, and the sleepers
-  double mine[3] = {0.0, 0.0, 0.0}, all[3];    // neighbors of wakers, of sleepers; sleepers
+  // neighbors its scan visits, the sleepers, and the grains that may fall
+  // asleep at this step's end (slow for all but this step)
+  double mine[4] = {0.0, 0.0, 0.0, 0.0}, all[4];    // neighbors of wakers, of sleepers; sleepers; candidates
+  candidates.clear();
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     waker[i] = is_waker(i);
     if (waker[i]) mine[0] += numneigh[i];
+    touches_waker[i] = 0;
     if (mask[i] & sleepbit) {
       mine[1] += numneigh[i];
       mine[2] += 1.0;
-    }
+    } else if (derived && (mask[i] & groupbit) && slow[i] + 1.0 >= nsleep)
+      candidates.push_back(i);
   }
-  MPI_Allreduce(mine, all, 3, MPI_DOUBLE, MPI_SUM, world);
+  mine[3] = candidates.size();
+  MPI_Allreduce(mine, all, 4, MPI_DOUBLE, MPI_SUM, world);
   const bool anyasleep = all[2] > 0.0;
+  const bool anycandidate = all[3] > 0.0;
 
   // the ghosts take the states their owners left at the last step's end (a
   // step without reneighboring brings no mask): both sides of a contact
   // across ranks see the same states, whichever side runs the test
-  if (anyasleep) comm->forward_comm(this);
+  if (anyasleep || anycandidate) {
+    comm->forward_comm(this);
+    for (int i = nlocal; i < nall; i++) waker[i] = is_waker(i);
+  }
 
   if (derived && anyasleep) {
     const bool by_wakers = scan == SCAN_WAKERS || (scan == SCAN_AUTO && all[0] <= all[1]);
@@ -426,13 +439,19 @@ void FixSleep::pre_force(int /*vflag*/)
     } else {
       // an owned sleeper's full list holds every atom it may touch (ghosts
       // included): no communication
-      for (int i = nlocal; i < nall; i++) waker[i] = is_waker(i);
       for (int ii = 0; ii < inum; ii++) {
         const int j = ilist[ii];
         if ((mask[j] & sleepbit) && touched_by_waker(j)) wake_by_touch(j);
       }
     }
   }
+
+  // a waker's contact is not steady: a grain it touches does not fall
+  // asleep (it would be woken at the next step with its velocity and spin
+  // zeroed, a drag on whatever moves it, the intruder's roll among them)
+  for (const int i : candidates)
+    if (!(mask[i] & sleepbit)) touches_waker[i] = touched_by_waker(i);
+  candidates.clear();
 
   // sleepers touching an atom that changed state for this step
   if (anyasleep) {
@@ -495,7 +514,7 @@ void FixSleep::end_of_step()
           radius[i] * radius[i];
       const double f2 = f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2];
       slow[i] = (v2 < speed2 && w2 < speed2 && f2 < fmax2) ? slow[i] + 1.0 : 0.0;
-      if (slow[i] >= nsleep) {
+      if (slow[i] >= nsleep && !touches_waker[i]) {
         set_asleep(i, true);
         asleep = true;
         changed[i] = next;
@@ -546,7 +565,7 @@ double FixSleep::compute_vector(int n)
 double FixSleep::memory_usage()
 {
   return (double) atom->nmax * NPERATOM * sizeof(double) +
-      (double) nmax_request * (sizeof(double) + 2 * sizeof(int));
+      (double) nmax_request * (sizeof(double) + 3 * sizeof(int));
 }
 
 /* ---------------------------------------------------------------------- */

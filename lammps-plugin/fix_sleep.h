@@ -15,6 +15,8 @@
 
 #include "fix.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class FixSleep : public Fix {
@@ -67,6 +69,8 @@ class FixSleep : public Fix {
   double *request;       // wake (pre_force) or re-reference (then) requested by a neighbour
   int *reref;            // take a new reference at this step's end instead of testing
   int *waker;            // awake and faster than speed, or outside the group: wakes what it touches
+  int *touches_waker;    // a waker overlaps this awake grain: it does not fall asleep at this step
+  std::vector<int> candidates;    // owned grains that may fall asleep at this step's end
   int nmax_request;
 
   class NeighList *list;

@@ -181,6 +181,49 @@ TEST_F(SleepTest, ALoadWakesASleeper)
   EXPECT_GE(evaluate("f_sleep[4]"), 1.0);
 }
 
+// A grain a waker touches does not fall asleep: its contact is not steady
+// (asleep, it would be woken at the next step with its velocity and spin
+// zeroed, a drag on what moves it). In the settled pile the grain with the
+// most contacts is left out of the fix's group, so it is a waker however
+// slow; at no step's end is a grain that touches it asleep, while the rest
+// of the pile falls asleep.
+TEST_F(SleepTest, AGrainTouchingAWakerStaysAwake)
+{
+  pile();
+  auto x = gather("x", 3), r = gather("radius", 1);
+  const int n = static_cast<int>(r.size());
+  auto touching = [&](int i, int j) {
+    double d2 = 0.0;
+    for (int c = 0; c < 3; c++) d2 += (x[3 * i + c] - x[3 * j + c]) * (x[3 * i + c] - x[3 * j + c]);
+    return d2 < (r[i] + r[j]) * (r[i] + r[j]);
+  };
+  int k = 0, most = 0;
+  for (int i = 0; i < n; i++) {
+    int m = 0;
+    for (int j = 0; j < n; j++) m += j != i && touching(i, j);
+    if (m > most) most = m, k = i;
+  }
+  ASSERT_GE(most, 2);
+  // time 1 ms (500 steps): without the rule a neighbour of atom k would fall
+  // asleep and be woken again every 500 steps, asleep for one step's end;
+  // 0.02 s first, for the pile to slow below speed
+  cmds({"group waker id " + std::to_string(k + 1), "group grains subtract all waker",
+        "fix sleep grains sleep time 1e-3 force 1", "run 10000"});
+  int checked = 0;
+  for (int step = 0; step < 1500; step++) {
+    cmd("run 1 pre no post no");
+    auto s = state();
+    x = gather("x", 3);
+    for (int i = 0; i < n; i++) {
+      if (i == k || !touching(i, k)) continue;
+      checked++;
+      ASSERT_EQ(s[i], 0.0) << "atom " << i + 1 << " touches the waker asleep, step " << step + 1;
+    }
+  }
+  EXPECT_GE(checked, 1500 * 2) << "the waker touches the pile throughout";
+  EXPECT_GE(sleeping(), 20.0) << "the rest of the pile sleeps";
+}
+
 // A restart file keeps who sleeps: read back with the fix re-specified,
 // the same atoms sleep and the pile goes on as it would have, bit for bit.
 TEST_F(SleepTest, RestartKeepsTheSleepState)
