@@ -630,3 +630,31 @@ def test_rest_rule_ends_a_vibrating_body_and_not_a_creeping_one(tmp_path):
     assert slow["drift_end"] == pytest.approx(0.05, abs=1.5e-3)
     fast = rest_rule.replay(rest_rule_trajectory(tmp_path, "f.dat", still, lambda t: 4e-2 * t), 5e-5, 0.05)
     assert fast["drift_end"] is None
+
+
+def test_sleep_bound_reads_the_sleepers_and_bounds_the_saving(tmp_path):
+    from analysis import sleep_bound
+    log = tmp_path / "log.release"
+    # a relaxation without the fix, then the release: 0, 50, 100 of 100 grains
+    # asleep (mean 0.5), a warning line inside the rows and a loop line after
+    log.write_text("   Step          Time        c_intr[4]\n"
+                   "         0   0              0\n"
+                   "Loop time of 1.0 on 1 procs for 10 steps with 100 atoms\n"
+                   "   Step          Time        c_intr[4]      f_sleep[1]     f_sleep[3]\n"
+                   "        10   0.01           0.1            0              0\n"
+                   "WARNING: something\n"
+                   "        20   0.02           0.2            50             3\n"
+                   "        30   0.03           0.3            100            7\n"
+                   "Loop time of 2.0 on 1 procs for 20 steps with 100 atoms\n")
+    rows = sleep_bound.sleepers_by_time(log)
+    assert rows == [(0.01, 0.0), (0.02, 50.0), (0.03, 100.0)]
+    # half asleep: at most 1 / (1 - 0.5) = 2x free, 1 / (1 - 0.5 * 0.8) = 1.667x at w 0.2
+    assert abs(sleep_bound.largest_saving(0.5, 0.0) - 2.0) < 1e-12
+    assert abs(sleep_bound.largest_saving(0.5, 0.2) - 1.0 / 0.6) < 1e-12
+    # 5x needs 0.8 asleep with free sleepers, 1.0 at w 0.2: every grain
+    assert abs(sleep_bound.asleep_needed(5.0, 0.0) - 0.8) < 1e-12
+    assert abs(sleep_bound.asleep_needed(5.0, 0.2) - 1.0) < 1e-12
+    assert sleep_bound.main(["--grains", "100", str(log)]) == 0
+    empty = tmp_path / "log.none"
+    empty.write_text("Loop time of 1.0 on 1 procs for 10 steps with 100 atoms\n")
+    assert sleep_bound.main(["--grains", "100", str(empty)]) == 2
