@@ -1,43 +1,58 @@
 """What sleeping grains can save at most in a run, from the sleepers it had.
 
-usage: python -m analysis.sleep_bound --grains N [--weight W] [--target X] LOG...
+usage: python -m analysis.sleep_bound [--grains N] [--weight W] [--target X] LOG...
 
 Each LOG is a LAMMPS log (or its excerpt) of a run with fix sleep whose thermo
-rows print `Time` and `f_sleep[1]` (the sleepers), as in.release's do. Its rows
-are evenly spaced in steps, so their mean is the mean over the run's steps of
-the fraction s of the N grains asleep. A step costs at least what its awake
-grains and the pairs with an awake grain cost without the fix (pair, integrator
-and walls work per grain or per pair, and a pair is computed when either grain
-is awake: at least the awake share of the pairs), plus w of a grain for each
-sleeper, before any work of the fix itself. So the run costs at least
-1 - mean(s) (1 - w) of the run without sleeping grains: the largest saving is
-1 / (1 - mean(s) (1 - w)), printed for w = 0 (a sleeper that costs nothing) and
-for the given weight (0.27, a sleeper's cost measured in a bed at rest by
-tests/bench/bench_sleeper_weight.sh). A saving of X needs mean(s) at least
-(1 - 1/X) / (1 - w), printed for the target X (5 by default)."""
+rows print `Time` and `f_sleep[1]` (the sleepers), as in.release's and in.pour's
+do; the grains of a row are its `Atoms` column where there is one (a pour's,
+whose atoms are all grains), else N (a release's, the intruder's atoms left
+out). Rows are evenly spaced in steps, and a step's work grows with its grains,
+so the fraction asleep over the run is s = sum of sleepers / sum of grains over
+the rows. A step costs at least what its awake grains and the pairs with an
+awake grain cost without the fix (pair, integrator and walls work per grain or
+per pair, and a pair is computed when either grain is awake: at least the awake
+share of the pairs), plus w of a grain for each sleeper, before any work of the
+fix itself. So the run costs at least 1 - s (1 - w) of the run without sleeping
+grains: the largest saving is 1 / (1 - s (1 - w)), printed for w = 0 (a sleeper
+that costs nothing) and for the given weight (0.27, a sleeper's cost measured
+in a bed at rest by tests/bench/bench_sleeper_weight.sh). A saving of X needs s
+at least (1 - 1/X) / (1 - w), printed for the target X (5 by default)."""
 import argparse
 import sys
 
 
 def sleepers_by_time(path):
-    """[(time, sleepers)] of every thermo row with Time and f_sleep[1] in a LAMMPS log."""
+    """[(time, sleepers, atoms)] of every thermo row with Time and f_sleep[1] in a
+    LAMMPS log; atoms None where the rows have no Atoms column."""
     rows, cols = [], None
     with open(path, errors="replace") as f:
         for line in f:
             words = line.split()
             if words[:2] == ["Step", "Time"]:
-                cols = (words.index("Time"), words.index("f_sleep[1]"), len(words)) \
+                cols = (words.index("Time"), words.index("f_sleep[1]"),
+                        words.index("Atoms") if "Atoms" in words else None, len(words)) \
                     if "f_sleep[1]" in words else None
                 continue
-            if cols is None or len(words) != cols[2]:
+            if cols is None or len(words) != cols[3]:
                 continue
             try:
-                rows.append((float(words[cols[0]]), float(words[cols[1]])))
+                rows.append((float(words[cols[0]]), float(words[cols[1]]),
+                             None if cols[2] is None else float(words[cols[2]])))
             except ValueError:
                 cols = None
     if not rows:
         raise ValueError(f"{path}: no thermo rows with Time and f_sleep[1]")
     return rows
+
+
+def fraction_asleep(rows, grains=None):
+    """Sum of sleepers over sum of grains (each row's Atoms, else `grains`)."""
+    if any(a is None for _, _, a in rows) and not grains:
+        raise ValueError("the rows have no Atoms column: give --grains")
+    total = sum(grains if a is None else a for _, _, a in rows)
+    if total <= 0:
+        raise ValueError("no grains in the rows")
+    return sum(n for _, n, _ in rows) / total
 
 
 def largest_saving(mean_asleep, weight):
@@ -53,15 +68,15 @@ def asleep_needed(target, weight):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("logs", nargs="+")
-    ap.add_argument("--grains", type=int, required=True, help="grains in the fix's group")
+    ap.add_argument("--grains", type=int, help="grains in the fix's group (rows without Atoms)")
     ap.add_argument("--weight", type=float, default=0.27, help="a sleeper's cost, an awake grain 1")
     ap.add_argument("--target", type=float, default=5.0)
     args = ap.parse_args(argv)
     try:
         for path in args.logs:
             rows = sleepers_by_time(path)
-            s = sum(n for _, n in rows) / len(rows) / args.grains
-            print(f"{path}: {len(rows)} rows, {rows[0][0]:.3f}-{rows[-1][0]:.3f} s, mean asleep {s:.3f}; "
+            s = fraction_asleep(rows, args.grains)
+            print(f"{path}: {len(rows)} rows, {rows[0][0]:.3f}-{rows[-1][0]:.3f} s, asleep {s:.3f}; "
                   f"largest saving {largest_saving(s, 0.0):.2f}x (w 0), "
                   f"{largest_saving(s, args.weight):.2f}x (w {args.weight})")
     except (OSError, ValueError) as e:
@@ -69,7 +84,7 @@ def main(argv=None):
         return 2
     for w in (0.0, args.weight):
         need = asleep_needed(args.target, w)
-        print(f"a saving of {args.target:g}x needs a mean asleep of {need:.3f} at w {w}"
+        print(f"a saving of {args.target:g}x needs a fraction asleep of {need:.3f} at w {w}"
               + (" (more than every grain: out of reach)" if need > 1.0 else ""))
     return 0
 

@@ -647,7 +647,16 @@ def test_sleep_bound_reads_the_sleepers_and_bounds_the_saving(tmp_path):
                    "        30   0.03           0.3            100            7\n"
                    "Loop time of 2.0 on 1 procs for 20 steps with 100 atoms\n")
     rows = sleep_bound.sleepers_by_time(log)
-    assert rows == [(0.01, 0.0), (0.02, 50.0), (0.03, 100.0)]
+    assert rows == [(0.01, 0.0, None), (0.02, 50.0, None), (0.03, 100.0, None)]
+    assert abs(sleep_bound.fraction_asleep(rows, 100) - 0.5) < 1e-12
+    with pytest.raises(ValueError, match="give --grains"):
+        sleep_bound.fraction_asleep(rows)
+    # a pour's rows count their grains: 10 of 100, then 90 of 300: 100 of 400
+    pour = tmp_path / "log.pour"
+    pour.write_text("   Step          Time         Atoms      f_sleep[1]\n"
+                    "        10   0.01           100            10\n"
+                    "        20   0.02           300            90\n")
+    assert abs(sleep_bound.fraction_asleep(sleep_bound.sleepers_by_time(pour)) - 0.25) < 1e-12
     # half asleep: at most 1 / (1 - 0.5) = 2x free, 1 / (1 - 0.5 * 0.8) = 1.667x at w 0.2
     assert abs(sleep_bound.largest_saving(0.5, 0.0) - 2.0) < 1e-12
     assert abs(sleep_bound.largest_saving(0.5, 0.2) - 1.0 / 0.6) < 1e-12
