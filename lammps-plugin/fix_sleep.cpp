@@ -11,7 +11,8 @@
 
    A grain of the group that has been slow (speed and the surface speed of
    its spin, |omega| r, below v) and steady (net force below f of its
-   weight) for t, and that no waker (see below) touches, falls asleep: it joins the group ID_asleep, its velocity,
+   weight) for t, and that no waker (see below) touches, falls asleep: it
+   joins the group ID_asleep, its velocity,
    angular velocity, force and torque are zeroed at every step's end, so
    the integrator leaves it where it is (x + dt*0 is x), pair
    granular/hertz/mindlin skips every pair of two sleepers (their history
@@ -407,7 +408,6 @@ void FixSleep::pre_force(int /*vflag*/)
     const int i = ilist[ii];
     waker[i] = is_waker(i);
     if (waker[i]) mine[0] += numneigh[i];
-    touches_waker[i] = 0;
     if (mask[i] & sleepbit) {
       mine[1] += numneigh[i];
       mine[2] += 1.0;
@@ -449,8 +449,8 @@ void FixSleep::pre_force(int /*vflag*/)
   // a waker's contact is not steady: a grain it touches does not fall
   // asleep (it would be woken at the next step with its velocity and spin
   // zeroed, a drag on whatever moves it, the intruder's roll among them)
-  for (const int i : candidates)
-    if (!(mask[i] & sleepbit)) touches_waker[i] = touched_by_waker(i);
+  memset(touches_waker, 0, sizeof(int) * nlocal);
+  for (const int i : candidates) touches_waker[i] = touched_by_waker(i);
   candidates.clear();
 
   // sleepers touching an atom that changed state for this step
