@@ -131,6 +131,27 @@ def read_log(path):
     return runs
 
 
+def read_thermo(path):
+    """Thermo rows of a LAMMPS log (or its excerpt): a list of dicts, column name ->
+    value, one per row of every block that starts with a `Step Time ...` header.
+    A line with another number of words (a warning, a loop line) is skipped; one
+    with the header's count that is not numbers ends the block."""
+    rows, names = [], None
+    with open(path, errors="replace") as f:
+        for line in f:
+            words = line.split()
+            if words[:2] == ["Step", "Time"]:
+                names = words
+                continue
+            if names is None or len(words) != len(names):
+                continue
+            try:
+                rows.append(dict(zip(names, map(float, words))))
+            except ValueError:
+                names = None
+    return rows
+
+
 _CPU = re.compile(r"^\s*([0-9.]+)% CPU use")
 
 

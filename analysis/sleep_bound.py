@@ -20,26 +20,13 @@ at least (1 - 1/X) / (1 - w), printed for the target X (5 by default)."""
 import argparse
 import sys
 
+from analysis import readers
+
 
 def sleepers_by_time(path):
     """[(time, sleepers, atoms)] of every thermo row with Time and f_sleep[1] in a
     LAMMPS log; atoms None where the rows have no Atoms column."""
-    rows, cols = [], None
-    with open(path, errors="replace") as f:
-        for line in f:
-            words = line.split()
-            if words[:2] == ["Step", "Time"]:
-                cols = (words.index("Time"), words.index("f_sleep[1]"),
-                        words.index("Atoms") if "Atoms" in words else None, len(words)) \
-                    if "f_sleep[1]" in words else None
-                continue
-            if cols is None or len(words) != cols[3]:
-                continue
-            try:
-                rows.append((float(words[cols[0]]), float(words[cols[1]]),
-                             None if cols[2] is None else float(words[cols[2]])))
-            except ValueError:
-                cols = None
+    rows = [(r["Time"], r["f_sleep[1]"], r.get("Atoms")) for r in readers.read_thermo(path) if "f_sleep[1]" in r]
     if not rows:
         raise ValueError(f"{path}: no thermo rows with Time and f_sleep[1]")
     return rows
@@ -55,13 +42,13 @@ def fraction_asleep(rows, grains=None):
     return sum(n for _, n, _ in rows) / total
 
 
-def largest_saving(mean_asleep, weight):
+def largest_saving(asleep, weight):
     """The run without sleeping grains over the run with, at most."""
-    return 1.0 / (1.0 - mean_asleep * (1.0 - weight))
+    return 1.0 / (1.0 - asleep * (1.0 - weight))
 
 
 def asleep_needed(target, weight):
-    """The mean fraction asleep a saving of `target` needs (above 1: none does)."""
+    """The fraction asleep a saving of `target` needs (above 1: none does)."""
     return (1.0 - 1.0 / target) / (1.0 - weight)
 
 

@@ -12,9 +12,9 @@
    A grain of the group that has been slow (speed and the surface speed of
    its spin, |omega| r, below v) and steady (net force below f of its
    weight) for t, and that no waker (see below) touches, falls asleep: it
-   joins the group ID_asleep, its velocity,
-   angular velocity, force and torque are zeroed at every step's end, so
-   the integrator leaves it where it is (x + dt*0 is x), pair
+   joins the group ID_asleep, its velocity, angular velocity, force and
+   torque are zeroed at every step's end, so the integrator leaves it
+   where it is (x + dt*0 is x), pair
    granular/hertz/mindlin skips every pair of two sleepers (their history
    stays as it was) and fix wall/cell skips its wall contacts. Nothing is
    taken out of the neighbor lists, so they stay right whatever changes.
@@ -79,8 +79,7 @@ enum { SCAN_AUTO, SCAN_WAKERS, SCAN_SLEEPERS };
 FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), speed(0.0), sleep_time(0.0), force_frac(0.1), speed_set(false),
     time_set(false), scan(SCAN_AUTO), gmag(0.0), nsleep(1), slow(nullptr), fref(nullptr),
-    changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), touches_waker(nullptr),
-    nmax_request(0),
+    changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), nmax_request(0),
     list(nullptr), nfell(0), nwoke_touch(0), nwoke_force(0), derived(false)
 {
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag || !atom->rmass_flag)
@@ -160,7 +159,6 @@ FixSleep::~FixSleep()
   memory->destroy(request);
   memory->destroy(reref);
   memory->destroy(waker);
-  memory->destroy(touches_waker);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -310,11 +308,9 @@ void FixSleep::grow_request()
     memory->destroy(request);
     memory->destroy(reref);
     memory->destroy(waker);
-    memory->destroy(touches_waker);
     memory->create(request, nmax_request, "sleep:request");
     memory->create(reref, nmax_request, "sleep:reref");
     memory->create(waker, nmax_request, "sleep:waker");
-    memory->create(touches_waker, nmax_request, "sleep:touches_waker");
   }
 }
 
@@ -422,13 +418,16 @@ void FixSleep::pre_force(int /*vflag*/)
   // the ghosts take the states their owners left at the last step's end (a
   // step without reneighboring brings no mask): both sides of a contact
   // across ranks see the same states, whichever side runs the test
-  if (anyasleep || anycandidate) {
-    comm->forward_comm(this);
-    for (int i = nlocal; i < nall; i++) waker[i] = is_waker(i);
-  }
+  if (anyasleep || anycandidate) comm->forward_comm(this);
 
-  if (derived && anyasleep) {
-    const bool by_wakers = scan == SCAN_WAKERS || (scan == SCAN_AUTO && all[0] <= all[1]);
+  // the ghosts' wakers, for the tests run from owned atoms: the sleepers'
+  // scan and the candidates'
+  const bool touch_test = derived && anyasleep;
+  const bool by_wakers = scan == SCAN_WAKERS || (scan == SCAN_AUTO && all[0] <= all[1]);
+  if (anycandidate || (touch_test && !by_wakers))
+    for (int i = nlocal; i < nall; i++) waker[i] = is_waker(i);
+
+  if (touch_test) {
     if (by_wakers) {
       for (int i = 0; i < nall; i++) request[i] = 0.0;
       for (int ii = 0; ii < inum; ii++)
@@ -448,10 +447,11 @@ void FixSleep::pre_force(int /*vflag*/)
 
   // a waker's contact is not steady: a grain it touches does not fall
   // asleep (it would be woken at the next step with its velocity and spin
-  // zeroed, a drag on whatever moves it, the intruder's roll among them)
-  memset(touches_waker, 0, sizeof(int) * nlocal);
-  for (const int i : candidates) touches_waker[i] = touched_by_waker(i);
-  candidates.clear();
+  // zeroed, a drag on whatever moves it, the intruder's roll among them).
+  // Its slow count stops one short, so it falls asleep at the end of the
+  // first step that no waker touches it.
+  for (const int i : candidates)
+    if (touched_by_waker(i)) slow[i] = MIN(slow[i], static_cast<double>(nsleep) - 2.0);
 
   // sleepers touching an atom that changed state for this step
   if (anyasleep) {
@@ -514,7 +514,7 @@ void FixSleep::end_of_step()
           radius[i] * radius[i];
       const double f2 = f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2];
       slow[i] = (v2 < speed2 && w2 < speed2 && f2 < fmax2) ? slow[i] + 1.0 : 0.0;
-      if (slow[i] >= nsleep && !touches_waker[i]) {
+      if (slow[i] >= nsleep) {
         set_asleep(i, true);
         asleep = true;
         changed[i] = next;
@@ -565,7 +565,7 @@ double FixSleep::compute_vector(int n)
 double FixSleep::memory_usage()
 {
   return (double) atom->nmax * NPERATOM * sizeof(double) +
-      (double) nmax_request * (sizeof(double) + 3 * sizeof(int));
+      (double) nmax_request * (sizeof(double) + 2 * sizeof(int));
 }
 
 /* ---------------------------------------------------------------------- */

@@ -62,14 +62,13 @@ class FixSleep : public Fix {
   bigint nsleep;         // sleep_time in steps
 
   // per atom (owned; exchanged and in restart files)
-  double *slow;          // steps slow and steady so far (awake atoms)
+  double *slow;          // steps slow and steady so far (awake atoms; one short of sleep while a waker touches)
   double **fref;         // force from awake neighbours when the reference was taken (sleepers)
   double *changed;       // step from which the atom's state differs (its contacts' computed status)
   // per atom, owned and ghost, within one step
   double *request;       // wake (pre_force) or re-reference (then) requested by a neighbour
   int *reref;            // take a new reference at this step's end instead of testing
   int *waker;            // awake and faster than speed, or outside the group: wakes what it touches
-  int *touches_waker;    // a waker overlaps this awake grain: it does not fall asleep at this step
   std::vector<int> candidates;    // owned grains that may fall asleep at this step's end
   int nmax_request;
 
