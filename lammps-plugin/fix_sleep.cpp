@@ -11,7 +11,8 @@
 
    A grain of the group that has been slow (speed and the surface speed of
    its spin, |omega| r, below v) and steady (net force below f of its
-   weight) for t, and that no waker (see below) touches, falls asleep: it
+   weight, net torque below f of its weight times its radius) for t, and
+   that no waker (see below) touches, falls asleep: it
    joins the group ID_asleep, its velocity, angular velocity, force and
    torque are zeroed at every step's end, so the integrator leaves it
    where it is (x + dt*0 is x), pair
@@ -26,8 +27,11 @@
      and the intruder wake what they hit;
    - at a step's end, when the force its computed contacts (those with
      awake atoms) and gravity put on it differs from the reference taken
-     when it fell asleep by more than f of its weight: load travels through
-     resting grains (a force chain under the intruder) without moving them.
+     when it fell asleep by more than f of its weight, or their torque by
+     more than f of its weight times its radius: load travels through
+     resting grains (a force chain under the intruder) without moving them,
+     and a grain sheared between neighbours moving apart feels a couple
+     with no net force.
      The reference is taken anew whenever a touching neighbour changes
      state, since a contact between two sleepers is no longer computed and
      one with an awake atom is: without that, every state change would wake
@@ -71,14 +75,14 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-// per-atom values in exchange and restart buffers: asleep, slow, fref[3], changed
-static constexpr int NPERATOM = 6;
+// per-atom values in exchange and restart buffers: asleep, slow, loadref[6], changed
+static constexpr int NPERATOM = 9;
 static constexpr double BIG = 1.0e30;
 enum { SCAN_AUTO, SCAN_WAKERS, SCAN_SLEEPERS };
 
 FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), speed(0.0), sleep_time(0.0), force_frac(0.1), speed_set(false),
-    time_set(false), scan(SCAN_AUTO), gmag(0.0), nsleep(1), slow(nullptr), fref(nullptr),
+    time_set(false), scan(SCAN_AUTO), gmag(0.0), nsleep(1), slow(nullptr), loadref(nullptr),
     changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), nmax_request(0),
     list(nullptr), nfell(0), nwoke_touch(0), nwoke_force(0), derived(false)
 {
@@ -134,6 +138,7 @@ FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
   create_attribute = 1;
   comm_forward = 1;
   comm_reverse = 1;
+  maxexchange = NPERATOM - 1;
 
   FixSleep::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
@@ -153,7 +158,7 @@ FixSleep::~FixSleep()
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(slow);
-  memory->destroy(fref);
+  memory->destroy(loadref);
   memory->destroy(changed);
   memory->destroy(vector_atom);
   memory->destroy(request);
@@ -494,12 +499,15 @@ void FixSleep::end_of_step()
     bool asleep = mask[i] & sleepbit;
     if (asleep) {
       if (reref[i]) {
-        fref[i][0] = f[i][0];
-        fref[i][1] = f[i][1];
-        fref[i][2] = f[i][2];
+        for (int k = 0; k < 3; k++) {
+          loadref[i][k] = f[i][k];
+          loadref[i][3 + k] = torque[i][k];
+        }
       } else {
-        const double d0 = f[i][0] - fref[i][0], d1 = f[i][1] - fref[i][1], d2 = f[i][2] - fref[i][2];
-        if (d0 * d0 + d1 * d1 + d2 * d2 > fmax2) {
+        const double d0 = f[i][0] - loadref[i][0], d1 = f[i][1] - loadref[i][1], d2 = f[i][2] - loadref[i][2];
+        const double t0 = torque[i][0] - loadref[i][3], t1 = torque[i][1] - loadref[i][4],
+                     t2 = torque[i][2] - loadref[i][5];
+        if (d0 * d0 + d1 * d1 + d2 * d2 > fmax2 || t0 * t0 + t1 * t1 + t2 * t2 > fmax2 * radius[i] * radius[i]) {
           // awake: keeps the half kick of this step's force (velocity Verlet from rest)
           set_asleep(i, false);
           asleep = false;
@@ -513,7 +521,9 @@ void FixSleep::end_of_step()
       const double w2 = (omega[i][0] * omega[i][0] + omega[i][1] * omega[i][1] + omega[i][2] * omega[i][2]) *
           radius[i] * radius[i];
       const double f2 = f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2];
-      slow[i] = (v2 < speed2 && w2 < speed2 && f2 < fmax2) ? slow[i] + 1.0 : 0.0;
+      const double t2 = torque[i][0] * torque[i][0] + torque[i][1] * torque[i][1] + torque[i][2] * torque[i][2];
+      const bool steady = f2 < fmax2 && t2 < fmax2 * radius[i] * radius[i];
+      slow[i] = (v2 < speed2 && w2 < speed2 && steady) ? slow[i] + 1.0 : 0.0;
       if (slow[i] >= nsleep) {
         set_asleep(i, true);
         asleep = true;
@@ -573,7 +583,7 @@ double FixSleep::memory_usage()
 void FixSleep::grow_arrays(int nmax)
 {
   memory->grow(slow, nmax, "sleep:slow");
-  memory->grow(fref, nmax, 3, "sleep:fref");
+  memory->grow(loadref, nmax, 6, "sleep:loadref");
   memory->grow(changed, nmax, "sleep:changed");
   memory->grow(vector_atom, nmax, "sleep:vector_atom");
 }
@@ -583,9 +593,7 @@ void FixSleep::grow_arrays(int nmax)
 void FixSleep::copy_arrays(int i, int j, int /*delflag*/)
 {
   slow[j] = slow[i];
-  fref[j][0] = fref[i][0];
-  fref[j][1] = fref[i][1];
-  fref[j][2] = fref[i][2];
+  for (int k = 0; k < 6; k++) loadref[j][k] = loadref[i][k];
   changed[j] = changed[i];
   vector_atom[j] = vector_atom[i];
 }
@@ -597,7 +605,7 @@ void FixSleep::copy_arrays(int i, int j, int /*delflag*/)
 void FixSleep::set_arrays(int i)
 {
   slow[i] = 0.0;
-  fref[i][0] = fref[i][1] = fref[i][2] = 0.0;
+  for (int k = 0; k < 6; k++) loadref[i][k] = 0.0;
   changed[i] = -1.0;
   vector_atom[i] = (atom->mask[i] & sleepbit) ? 1.0 : 0.0;
 }
@@ -607,11 +615,9 @@ void FixSleep::set_arrays(int i)
 int FixSleep::pack_exchange(int i, double *buf)
 {
   buf[0] = slow[i];
-  buf[1] = fref[i][0];
-  buf[2] = fref[i][1];
-  buf[3] = fref[i][2];
-  buf[4] = changed[i];
-  return 5;
+  for (int k = 0; k < 6; k++) buf[1 + k] = loadref[i][k];
+  buf[7] = changed[i];
+  return NPERATOM - 1;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -619,16 +625,14 @@ int FixSleep::pack_exchange(int i, double *buf)
 int FixSleep::unpack_exchange(int nlocal, double *buf)
 {
   slow[nlocal] = buf[0];
-  fref[nlocal][0] = buf[1];
-  fref[nlocal][1] = buf[2];
-  fref[nlocal][2] = buf[3];
-  changed[nlocal] = buf[4];
+  for (int k = 0; k < 6; k++) loadref[nlocal][k] = buf[1 + k];
+  changed[nlocal] = buf[7];
   vector_atom[nlocal] = (atom->mask[nlocal] & sleepbit) ? 1.0 : 0.0;
-  return 5;
+  return NPERATOM - 1;
 }
 
 /* ----------------------------------------------------------------------
-   restart: count, asleep, slow, fref, changed
+   restart: count, asleep, slow, loadref, changed
 ------------------------------------------------------------------------- */
 
 int FixSleep::pack_restart(int i, double *buf)
@@ -636,10 +640,8 @@ int FixSleep::pack_restart(int i, double *buf)
   buf[0] = NPERATOM + 1;
   buf[1] = (atom->mask[i] & sleepbit) ? 1.0 : 0.0;
   buf[2] = slow[i];
-  buf[3] = fref[i][0];
-  buf[4] = fref[i][1];
-  buf[5] = fref[i][2];
-  buf[6] = changed[i];
+  for (int k = 0; k < 6; k++) buf[3 + k] = loadref[i][k];
+  buf[9] = changed[i];
   return NPERATOM + 1;
 }
 
@@ -650,12 +652,13 @@ void FixSleep::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
-  m++;
+  const int count = static_cast<int>(extra[nlocal][m++]);
+  if (count != NPERATOM + 1)
+    error->one(FLERR, "Fix sleep {}: the restart file holds {} values per atom, this fix reads {}: "
+               "it was written by another layout of fix sleep (pour the bed again)", id, count, NPERATOM + 1);
   set_asleep(nlocal, extra[nlocal][m++] > 0.0);
   slow[nlocal] = extra[nlocal][m++];
-  fref[nlocal][0] = extra[nlocal][m++];
-  fref[nlocal][1] = extra[nlocal][m++];
-  fref[nlocal][2] = extra[nlocal][m++];
+  for (int k = 0; k < 6; k++) loadref[nlocal][k] = extra[nlocal][m++];
   changed[nlocal] = extra[nlocal][m++];
   vector_atom[nlocal] = (atom->mask[nlocal] & sleepbit) ? 1.0 : 0.0;
 }

@@ -55,7 +55,7 @@ class FixSleep : public Fix {
  private:
   double speed;          // slow below this speed (and surface speed of spin); a faster grain wakes
   double sleep_time;     // slow and steady this long: asleep
-  double force_frac;     // steady, and a sleeper's load unchanged, within this fraction of its weight
+  double force_frac;     // steady, and a sleeper's load unchanged, within this fraction of its weight (torque: times its radius)
   bool speed_set, time_set;
   int scan;              // side of the contacts the touch test runs over (SCAN_*)
   double gmag;           // |g| of the fix gravity (force per mass units)
@@ -63,7 +63,7 @@ class FixSleep : public Fix {
 
   // per atom (owned; exchanged and in restart files)
   double *slow;          // steps slow and steady so far (awake atoms; one short of sleep while a waker touches)
-  double **fref;         // force from awake neighbours when the reference was taken (sleepers)
+  double **loadref;      // force and torque from awake neighbours when the reference was taken (sleepers)
   double *changed;       // step from which the atom's state differs (its contacts' computed status)
   // per atom, owned and ghost, within one step
   double *request;       // wake (pre_force) or re-reference (then) requested by a neighbour

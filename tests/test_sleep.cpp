@@ -181,6 +181,55 @@ TEST_F(SleepTest, ALoadWakesASleeper)
   EXPECT_GE(evaluate("f_sleep[4]"), 1.0);
 }
 
+// A torque on one atom, set from the test (LAMMPS has no per-atom torque
+// fix): a couple on a grain, no net force.
+class FixTorqueOnAtom : public LAMMPS_NS::Fix {
+ public:
+  FixTorqueOnAtom(LAMMPS_NS::LAMMPS *l, int narg, char **arg) : Fix(l, narg, arg) {}
+  int setmask() override { return LAMMPS_NS::FixConst::POST_FORCE; }
+  void setup(int vflag) override { post_force(vflag); }
+  void post_force(int) override
+  {
+    for (int i = 0; i < atom->nlocal; i++)
+      if (atom->tag[i] == target) atom->torque[i][1] += ty;
+  }
+  LAMMPS_NS::tagint target = 0;
+  double ty = 0.0;
+};
+
+LAMMPS_NS::Fix *create_torque_on_atom(LAMMPS_NS::LAMMPS *l, int narg, char **arg)
+{
+  return new FixTorqueOnAtom(l, narg, arg);
+}
+
+// A couple on a sleeper (a torque and no net force, as on a grain sheared
+// between neighbours moving apart) wakes it once it departs from its
+// reference by more than the force fraction of its weight times its radius
+// (here 0.1): 0.05 leave it asleep, 0.5 wake it.
+TEST_F(SleepTest, ACoupleWakesASleeper)
+{
+  (*lmp->modify->fix_map)["torque/on/atom"] = &create_torque_on_atom;
+  // the torque added before fix sleep, as it requires
+  pile("fix twist all torque/on/atom\nfix sleep all sleep");
+  cmd("run 25000");
+  auto s = state();
+  int k = -1;
+  for (size_t i = 0; i < s.size() && k < 0; i++)
+    if (s[i] == 1.0) k = static_cast<int>(i);
+  ASSERT_GE(k, 0);
+  const std::string id = std::to_string(k + 1);
+  const double wr = evaluate("mass[" + id + "]*9.81*radius[" + id + "]");
+  auto twist = dynamic_cast<FixTorqueOnAtom *>(lmp->modify->get_fix_by_id("twist"));
+  twist->target = k + 1;
+  twist->ty = 0.05 * wr;
+  cmd("run 10");
+  EXPECT_EQ(state()[k], 1.0) << "0.05 of its weight times its radius";
+  twist->ty = 0.5 * wr;
+  cmd("run 10");
+  EXPECT_EQ(state()[k], 0.0) << "0.5 of its weight times its radius";
+  EXPECT_GE(evaluate("f_sleep[4]"), 1.0);
+}
+
 // A grain a waker touches does not fall asleep: its contact is not steady
 // (asleep, it would be woken at the next step with its velocity and spin
 // zeroed, a drag on what moves it). In the settled pile the grain with the
