@@ -11,8 +11,9 @@ means), a [release] table of variables common to every release, [beds.NAME]
 tables of in.pour variables and [runs.NAME] tables naming their `bed`, their
 `axis` (reference, E, safety, bed, width, count (grains in the same cell),
 body, scatter, roundoff: the same run on another commit, check: a rung
-repeated on another bed), an optional `label` and `against` (the run it is
-compared with; default "reference") and in.release variables.
+repeated on another bed, sleep: a rung with sleeping grains), an optional
+`label` and `against` (the run it is compared with; default "reference") and
+in.release variables.
 
 The beds are jobs DIR/NAME/beds/BED, the runs DIR/NAME/runs/RUN (DIR: --out,
 default results/; NAME: the ladder's name), run through sweeps.runner in the
@@ -29,8 +30,9 @@ from sweeps.runner import DefinitionError, Job, Runner, main as runner_main
 
 META = ("bed", "axis", "label", "against")
 # check: a run that repeats a rung on another bed (in the table, not in the
-# error-against-cost plot, since its error is not a setting's)
-AXES = ("reference", "E", "safety", "bed", "width", "count", "body", "scatter", "roundoff", "check")
+# error-against-cost plot, since its error is not a setting's); sleep: a rung
+# with sleeping grains (fix sleep), against the same rung without
+AXES = ("reference", "E", "safety", "bed", "width", "count", "body", "scatter", "roundoff", "check", "sleep")
 
 
 def other_references(d, where=""):
