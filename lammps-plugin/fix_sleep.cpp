@@ -7,11 +7,11 @@
 /* ----------------------------------------------------------------------
    fix sleep
 
-   fix ID group sleep [speed v] [time t] [force f] [scan auto|wakers|sleepers]
+   fix ID group sleep [speed v] [time t] [force f] [steady s] [scan auto|wakers|sleepers]
 
    A grain of the group that has been slow (speed and the surface speed of
-   its spin, |omega| r, below v) and steady (net force below f of its
-   weight, net torque below f of its weight times its radius) for t, and
+   its spin, |omega| r, below v) and steady (net force below s of its
+   weight, net torque below s of its weight times its radius) for t, and
    that no waker (see below) touches, falls asleep: it
    joins the group ID_asleep, its velocity, angular velocity, force and
    torque are zeroed at every step's end, so the integrator leaves it
@@ -48,7 +48,9 @@
    group when it first holds atoms: v = 0.01 sqrt(|g| r_min), a hundredth
    of the speed a grain gains falling half its radius (1 mm/s for 1 mm
    grains in SI); t = sqrt(2 r_min / |g|), the time it takes to fall its
-   own radius from rest (14 ms); f = 0.1.
+   own radius from rest (14 ms); f = 0.1; s = f. A steady s below f keeps
+   grains that are slow but not in balance awake (at the top of a bounce,
+   sliding) while a sleeper still carries load changes up to f.
 
    Output: scalar, sleepers in the group; vector [1] sleepers, [2] falls
    asleep, [3] wakes by touch, [4] wakes by load, the last three since
@@ -81,7 +83,7 @@ static constexpr double BIG = 1.0e30;
 enum { SCAN_AUTO, SCAN_WAKERS, SCAN_SLEEPERS };
 
 FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), speed(0.0), sleep_time(0.0), force_frac(0.1), speed_set(false),
+    Fix(lmp, narg, arg), speed(0.0), sleep_time(0.0), force_frac(0.1), steady_frac(-1.0), speed_set(false),
     time_set(false), scan(SCAN_AUTO), gmag(0.0), nsleep(1), slow(nullptr), loadref(nullptr),
     changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), nmax_request(0),
     list(nullptr), nfell(0), nwoke_touch(0), nwoke_force(0), derived(false)
@@ -117,10 +119,15 @@ FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
       if (value <= 0.0 || value > 10.0)
         error->all(FLERR, "Fix sleep force must be in (0, 10] (fraction of a grain's weight), got {}", value);
       force_frac = value;
+    } else if (strcmp(arg[iarg], "steady") == 0) {
+      if (value <= 0.0 || value > 10.0)
+        error->all(FLERR, "Fix sleep steady must be in (0, 10] (fraction of a grain's weight), got {}", value);
+      steady_frac = value;
     } else
-      error->all(FLERR, "Fix sleep: unknown keyword {} (speed, time, force, scan)", arg[iarg]);
+      error->all(FLERR, "Fix sleep: unknown keyword {} (speed, time, force, steady, scan)", arg[iarg]);
     iarg += 2;
   }
+  if (steady_frac < 0.0) steady_frac = force_frac;
 
   sleepgroup = group->find_or_create((std::string(id) + "_asleep").c_str());
   sleepbit = group->bitmask[sleepgroup];
@@ -262,8 +269,9 @@ void FixSleep::derive_defaults()
       if (!time_set) sleep_time = sqrt(2.0 * rmin_all / gaccel);
       derived = true;
       if (comm->me == 0)
-        utils::logmesg(lmp, "fix sleep: speed {:.4g}, time {:.4g} ({} steps), force {} of a grain's weight\n",
-                       speed, sleep_time, static_cast<bigint>(ceil(sleep_time / update->dt)), force_frac);
+        utils::logmesg(lmp, "fix sleep: speed {:.4g}, time {:.4g} ({} steps), force {}, steady {} of a grain's weight\n",
+                       speed, sleep_time, static_cast<bigint>(ceil(sleep_time / update->dt)), force_frac,
+                       steady_frac);
     }
   }
   if (derived) nsleep = MAX(1, static_cast<bigint>(ceil(sleep_time / update->dt)));
@@ -494,8 +502,8 @@ void FixSleep::end_of_step()
 
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const double fmax = force_frac * rmass[i] * gmag;
-    const double fmax2 = fmax * fmax;
+    const double fmax = force_frac * rmass[i] * gmag, fsteady = steady_frac * rmass[i] * gmag;
+    const double fmax2 = fmax * fmax, fsteady2 = fsteady * fsteady;
     bool asleep = mask[i] & sleepbit;
     if (asleep) {
       if (reref[i]) {
@@ -522,7 +530,7 @@ void FixSleep::end_of_step()
           radius[i] * radius[i];
       const double f2 = f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2];
       const double t2 = torque[i][0] * torque[i][0] + torque[i][1] * torque[i][1] + torque[i][2] * torque[i][2];
-      const bool steady = f2 < fmax2 && t2 < fmax2 * radius[i] * radius[i];
+      const bool steady = f2 < fsteady2 && t2 < fsteady2 * radius[i] * radius[i];
       slow[i] = (v2 < speed2 && w2 < speed2 && steady) ? slow[i] + 1.0 : 0.0;
       if (slow[i] >= nsleep) {
         set_asleep(i, true);

@@ -55,7 +55,8 @@ class FixSleep : public Fix {
  private:
   double speed;          // slow below this speed (and surface speed of spin); a faster grain wakes
   double sleep_time;     // slow and steady this long: asleep
-  double force_frac;     // steady, and a sleeper's load unchanged, within this fraction of its weight (torque: times its radius)
+  double force_frac;     // a sleeper's load unchanged within this fraction of its weight (torque: times its radius)
+  double steady_frac;    // steady: net force (torque) below this fraction of its weight (times its radius)
   bool speed_set, time_set;
   int scan;              // side of the contacts the touch test runs over (SCAN_*)
   double gmag;           // |g| of the fix gravity (force per mass units)

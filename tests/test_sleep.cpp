@@ -230,6 +230,28 @@ TEST_F(SleepTest, ACoupleWakesASleeper)
   EXPECT_GE(evaluate("f_sleep[4]"), 1.0);
 }
 
+// A grain thrown up at 4 mm/s is slower than 1 cm/s for 2 ms about the top
+// of its flight (2 v / g), longer than time 1 ms: counted steady while its
+// net force (its weight) is below force 10 weights, it falls asleep in the
+// air; with steady 0.1 it is not in balance and stays awake to land.
+TEST_F(SleepTest, SteadyKeepsAGrainInFlightAwake)
+{
+  auto fell = [&](const std::string &keywords) {
+    // a fresh instance per case (clear would drop the plugin's styles)
+    delete lmp;
+    lmp = make_second(MPI_COMM_WORLD);
+    cmds({"units si", "atom_style sphere", "boundary f f f", "comm_modify vel yes",
+          "region box block 0 0.02 0 0.02 0 0.02 units box",
+          "create_box 1 box", "create_atoms 1 single 0.01 0.01 0.01 units box", "set type 1 diameter 0.003",
+          "set type 1 density 14", "velocity all set 0 0 0.004 units box", "pair_style granular/hertz/mindlin",
+          "pair_coeff * * " + CONTACT, "fix integrate all nve/sphere", "fix gravity all gravity 9.81 vector 0 0 -1",
+          "fix sleep all sleep speed 0.01 time 1e-3 " + keywords, "timestep 2e-6", "run 1000"});
+    return evaluate("f_sleep[2]");
+  };
+  EXPECT_GE(fell("force 10"), 1.0) << "steady as force: asleep at the top of its flight";
+  EXPECT_EQ(fell("force 10 steady 0.1"), 0.0) << "steady 0.1: awake in flight";
+}
+
 // A grain a waker touches does not fall asleep: its contact is not steady
 // (asleep, it would be woken at the next step with its velocity and spin
 // zeroed, a drag on what moves it). In the settled pile the grain with the
@@ -330,6 +352,8 @@ INSTANTIATE_TEST_SUITE_P(Keywords, SleepErrorTest,
                                            BadInput{"time 0", "time must be > 0"},
                                            BadInput{"force 0", "force must be in (0, 10]"},
                                            BadInput{"force 11", "force must be in (0, 10]"},
+                                           BadInput{"steady 0", "steady must be in (0, 10]"},
+                                           BadInput{"steady 11", "steady must be in (0, 10]"},
                                            BadInput{"speed", "keyword speed needs a value"},
                                            BadInput{"scan both", "scan must be auto, wakers or sleepers"},
                                            BadInput{"sleepy 1", "unknown keyword sleepy"}));
