@@ -48,9 +48,9 @@
    group when it first holds atoms: v = 0.01 sqrt(|g| r_min), a hundredth
    of the speed a grain gains falling half its radius (1 mm/s for 1 mm
    grains in SI); t = sqrt(2 r_min / |g|), the time it takes to fall its
-   own radius from rest (14 ms); f = 0.1; s = f. A steady s below f keeps
-   grains that are slow but not in balance awake (at the top of a bounce,
-   sliding) while a sleeper still carries load changes up to f.
+   own radius from rest (14 ms); f = 0.1; s = 0.1, whatever f: a grain
+   falls asleep in balance only, not slow but out of balance (at the top of
+   a bounce, sliding), while a sleeper bears load changes up to f.
 
    Output: scalar, sleepers in the group; vector [1] sleepers, [2] falls
    asleep, [3] wakes by touch, [4] wakes by load, the last three since
@@ -83,7 +83,7 @@ static constexpr double BIG = 1.0e30;
 enum { SCAN_AUTO, SCAN_WAKERS, SCAN_SLEEPERS };
 
 FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), speed(0.0), sleep_time(0.0), force_frac(0.1), steady_frac(-1.0), speed_set(false),
+    Fix(lmp, narg, arg), speed(0.0), sleep_time(0.0), force_frac(0.1), steady_frac(0.1), speed_set(false),
     time_set(false), scan(SCAN_AUTO), gmag(0.0), nsleep(1), slow(nullptr), loadref(nullptr),
     changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), nmax_request(0),
     list(nullptr), nfell(0), nwoke_touch(0), nwoke_force(0), derived(false)
@@ -127,7 +127,6 @@ FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR, "Fix sleep: unknown keyword {} (speed, time, force, steady, scan)", arg[iarg]);
     iarg += 2;
   }
-  if (steady_frac < 0.0) steady_frac = force_frac;
 
   sleepgroup = group->find_or_create((std::string(id) + "_asleep").c_str());
   sleepbit = group->bitmask[sleepgroup];

@@ -247,7 +247,7 @@ set(BAD_DECK_VALUES
   "pour|safety|2|ERROR: safety = 2: the stability fraction must be in"
   "pour|sleep|maybe|ERROR: sleep = maybe: give yes or no"
   "pour|sleep_scan|both|ERROR: sleep_scan = both: give auto, wakers or sleepers"
-  "pour|sleep_steady|-1|ERROR: sleep_steady = -1: give a fraction in .0, 10., or 0 for sleep_force"
+  "pour|sleep_steady|0|ERROR: sleep_steady = 0: give a fraction of a grain weight in .0, 10."
   "pour|styles|fast|ERROR: styles = fast: give plugin or stock"
   "pour|pair|stock|ERROR: -var pair, walls and rigid are one switch now: -var styles plugin .the default. or stock"
   "pour|walls|cell|ERROR: -var pair, walls and rigid are one switch now"

@@ -60,6 +60,14 @@ class SleepTest : public LammpsTest {
     }
     return h;
   }
+  // the index (atom ID - 1) of the sleeper with the lowest ID, -1 if none
+  int first_sleeper()
+  {
+    const auto s = state();
+    for (size_t i = 0; i < s.size(); i++)
+      if (s[i] == 1.0) return static_cast<int>(i);
+    return -1;
+  }
   // 1 asleep, 0 awake, by atom ID (fix sleep's per-atom vector)
   std::vector<double> state()
   {
@@ -167,10 +175,7 @@ TEST_F(SleepTest, ALoadWakesASleeper)
   // the load (per-atom variable fz) added before fix sleep, as it requires
   pile("variable fz atom 0*id\nfix load all addforce 0 0 v_fz\nfix sleep all sleep");
   cmd("run 25000");
-  auto s = state();
-  int k = -1;
-  for (size_t i = 0; i < s.size() && k < 0; i++)
-    if (s[i] == 1.0) k = static_cast<int>(i);
+  const int k = first_sleeper();
   ASSERT_GE(k, 0);
   const std::string id = std::to_string(k + 1);
   const double w = evaluate("mass[" + id + "]*9.81");
@@ -212,10 +217,7 @@ TEST_F(SleepTest, ACoupleWakesASleeper)
   // the torque added before fix sleep, as it requires
   pile("fix twist all torque/on/atom\nfix sleep all sleep");
   cmd("run 25000");
-  auto s = state();
-  int k = -1;
-  for (size_t i = 0; i < s.size() && k < 0; i++)
-    if (s[i] == 1.0) k = static_cast<int>(i);
+  const int k = first_sleeper();
   ASSERT_GE(k, 0);
   const std::string id = std::to_string(k + 1);
   const double wr = evaluate("mass[" + id + "]*9.81*radius[" + id + "]");
@@ -232,8 +234,9 @@ TEST_F(SleepTest, ACoupleWakesASleeper)
 
 // A grain thrown up at 4 mm/s is slower than 1 cm/s for 2 ms about the top
 // of its flight (2 v / g), longer than time 1 ms: counted steady while its
-// net force (its weight) is below force 10 weights, it falls asleep in the
-// air; with steady 0.1 it is not in balance and stays awake to land.
+// net force (its weight) is below steady 10 weights, it falls asleep in the
+// air; with the default steady 0.1 it is not in balance and stays awake to
+// land, whatever force.
 TEST_F(SleepTest, SteadyKeepsAGrainInFlightAwake)
 {
   auto fell = [&](const std::string &keywords) {
@@ -248,8 +251,8 @@ TEST_F(SleepTest, SteadyKeepsAGrainInFlightAwake)
           "fix sleep all sleep speed 0.01 time 1e-3 " + keywords, "timestep 2e-6", "run 1000"});
     return evaluate("f_sleep[2]");
   };
-  EXPECT_GE(fell("force 10"), 1.0) << "steady as force: asleep at the top of its flight";
-  EXPECT_EQ(fell("force 10 steady 0.1"), 0.0) << "steady 0.1: awake in flight";
+  EXPECT_GE(fell("force 10 steady 10"), 1.0) << "steady 10: asleep at the top of its flight";
+  EXPECT_EQ(fell("force 10"), 0.0) << "the default steady 0.1: awake in flight";
 }
 
 // A grain a waker touches does not fall asleep: its contact is not steady
@@ -279,7 +282,7 @@ TEST_F(SleepTest, AGrainTouchingAWakerStaysAwake)
   // asleep and be woken again every 500 steps, asleep for one step's end;
   // 0.02 s first, for the pile to slow below speed
   cmds({"group waker id " + std::to_string(k + 1), "group grains subtract all waker",
-        "fix sleep grains sleep time 1e-3 force 1", "run 10000"});
+        "fix sleep grains sleep time 1e-3 force 1 steady 1", "run 10000"});
   int checked = 0;
   for (int step = 0; step < 1500; step++) {
     cmd("run 1 pre no post no");

@@ -5,7 +5,7 @@
 # the bed is relaxed to the release's mu, E and e (the same in both: a control
 # of the machine), then rests SECONDS more with fix sleep, in one run with
 # thresholds under which its grains fall asleep (SLEEP, default
-# "-var sleep_time 1e-3 -var sleep_force 10"), in the other with the fix
+# "-var sleep_time 1e-3 -var sleep_force 10 -var sleep_steady 10"), in the other with the fix
 # present and no grain ever slow (sleep_speed 1e-12 m/s).
 # Prints both runs' loop time per step of the relaxation and of the rest, the
 # fraction f of the grains asleep at the rest's end, and the weight w of a
@@ -23,7 +23,7 @@ bed=$(cd "${1:?give a BED_DIR from in.pour}" && pwd) t=${2:-0.03}
 shift $(( $# >= 2 ? 2 : $# ))
 out=${BENCH_OUT:-$here/build/bench-sleeper-weight}
 cd "$here/inputs"
-sleep_args=${SLEEP:--var sleep_time 1e-3 -var sleep_force 10}
+sleep_args=${SLEEP:--var sleep_time 1e-3 -var sleep_force 10 -var sleep_steady 10}
 for v in asleep awake; do
   d="$out/$v"; rm -rf "$d"; mkdir -p "$d"
   if [ $v = asleep ]; then s=($sleep_args); else s=(-var sleep_speed 1e-12); fi
