@@ -232,11 +232,11 @@ TEST_F(SleepTest, ACoupleWakesASleeper)
   EXPECT_GE(evaluate("f_sleep[4]"), 1.0);
 }
 
-// A grain thrown up at 4 mm/s is slower than 1 cm/s for 2 ms about the top
-// of its flight (2 v / g), longer than time 1 ms: counted steady while its
-// net force (its weight) is below steady 10 weights, it falls asleep in the
-// air; with the default steady 0.1 it is not in balance and stays awake to
-// land, whatever force.
+// A grain thrown up at 4 mm/s stays slower than 1 cm/s for 1.4 ms, over the
+// top of its flight until it falls back at 1 cm/s ((0.004 + 0.01) / g),
+// longer than time 1 ms: counted steady while its net force (its weight) is
+// below steady 10 weights, it falls asleep in the air; with the default
+// steady 0.1 it is not in balance and stays awake, whatever force.
 TEST_F(SleepTest, SteadyKeepsAGrainInFlightAwake)
 {
   auto fell = [&](const std::string &keywords) {
