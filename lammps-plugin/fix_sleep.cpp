@@ -65,6 +65,7 @@
 #include "error.h"
 #include "force.h"
 #include "group.h"
+#include "math_extra.h"
 #include "memory.h"
 #include "modify.h"
 #include "neigh_list.h"
@@ -199,7 +200,7 @@ void FixSleep::init()
     if (gvec)
       for (int k = 0; k < 3; k++) g[k] += gvec[k];
   }
-  gmag = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  gmag = sqrt(MathExtra::lensq3(g));
   if (gmag == 0.0)
     error->all(FLERR, "Fix sleep needs fix gravity: its force threshold is a fraction of a grain's weight");
 
@@ -404,7 +405,7 @@ void FixSleep::pre_force(int /*vflag*/)
   // wakers: awake atoms faster than speed, and every atom outside the group
   auto is_waker = [&](int i) {
     return !(mask[i] & sleepbit) &&
-        (!(mask[i] & groupbit) || v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2] > speed2);
+        (!(mask[i] & groupbit) || MathExtra::lensq3(v[i]) > speed2);
   };
 
   // from the owned atoms (their states are current): each side's work, the
@@ -480,6 +481,18 @@ void FixSleep::pre_force(int /*vflag*/)
 }
 
 /* ----------------------------------------------------------------------
+   a load (force, torque) past a bound: the force's magnitude above it, or
+   the torque's above it times the grain's radius (the wake by load and,
+   negated, steady)
+------------------------------------------------------------------------- */
+
+static inline bool load_exceeds(const double *force, const double *torque, double bound, double radius)
+{
+  const double bound2 = bound * bound;
+  return MathExtra::lensq3(force) > bound2 || MathExtra::lensq3(torque) > bound2 * radius * radius;
+}
+
+/* ----------------------------------------------------------------------
    after the step's forces and integration: sleepers test their load (or
    take a new reference), awake grains count their slow and steady steps
    and fall asleep; sleepers are left with zero velocity, spin, force and
@@ -501,8 +514,6 @@ void FixSleep::end_of_step()
 
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const double fmax = force_frac * rmass[i] * gmag, fsteady = steady_frac * rmass[i] * gmag;
-    const double fmax2 = fmax * fmax, fsteady2 = fsteady * fsteady;
     bool asleep = mask[i] & sleepbit;
     if (asleep) {
       if (reref[i]) {
@@ -511,10 +522,10 @@ void FixSleep::end_of_step()
           loadref[i][3 + k] = torque[i][k];
         }
       } else {
-        const double d0 = f[i][0] - loadref[i][0], d1 = f[i][1] - loadref[i][1], d2 = f[i][2] - loadref[i][2];
-        const double t0 = torque[i][0] - loadref[i][3], t1 = torque[i][1] - loadref[i][4],
-                     t2 = torque[i][2] - loadref[i][5];
-        if (d0 * d0 + d1 * d1 + d2 * d2 > fmax2 || t0 * t0 + t1 * t1 + t2 * t2 > fmax2 * radius[i] * radius[i]) {
+        double dforce[3], dtorque[3];
+        MathExtra::sub3(f[i], loadref[i], dforce);
+        MathExtra::sub3(torque[i], loadref[i] + 3, dtorque);
+        if (load_exceeds(dforce, dtorque, force_frac * rmass[i] * gmag, radius[i])) {
           // awake: keeps the half kick of this step's force (velocity Verlet from rest)
           set_asleep(i, false);
           asleep = false;
@@ -524,12 +535,9 @@ void FixSleep::end_of_step()
         }
       }
     } else {
-      const double v2 = v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2];
-      const double w2 = (omega[i][0] * omega[i][0] + omega[i][1] * omega[i][1] + omega[i][2] * omega[i][2]) *
-          radius[i] * radius[i];
-      const double f2 = f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2];
-      const double t2 = torque[i][0] * torque[i][0] + torque[i][1] * torque[i][1] + torque[i][2] * torque[i][2];
-      const bool steady = f2 < fsteady2 && t2 < fsteady2 * radius[i] * radius[i];
+      const double v2 = MathExtra::lensq3(v[i]);
+      const double w2 = MathExtra::lensq3(omega[i]) * radius[i] * radius[i];
+      const bool steady = !load_exceeds(f[i], torque[i], steady_frac * rmass[i] * gmag, radius[i]);
       slow[i] = (v2 < speed2 && w2 < speed2 && steady) ? slow[i] + 1.0 : 0.0;
       if (slow[i] >= nsleep) {
         set_asleep(i, true);
