@@ -1,10 +1,15 @@
 """What sleeping grains can save at most in a run, from the sleepers it had.
 
-usage: python -m analysis.sleep_bound [--grains N] [--weight W] [--target X] LOG...
+usage: python -m analysis.sleep_bound [--grains N] [--weight W] [--target X]
+                                   [--column NAME] LOG...
 
 Each LOG is a LAMMPS log (or its excerpt) of a run with fix sleep whose thermo
 rows print `Time` and `f_sleep[1]` (the sleepers), as in.release's and in.pour's
-do; the grains of a row are its `Atoms` column where there is one (a pour's,
+do; or, with --column c_probe_slow, of a run of the decks with -var sleep_probe
+V and sleep no, whose column counts the grains slower than V (speed and
+|omega| r) at each row: a sleeping run that follows the run without sleeping
+grains has no more asleep, so its bound holds for fix sleep at speed V whatever
+its other thresholds. The grains of a row are its `Atoms` column where there is one (a pour's,
 whose atoms are all grains), else N (a release's, the intruder's atoms left
 out). Rows are evenly spaced in steps, and a step's work grows with its grains,
 so the fraction asleep over the run is s = sum of sleepers / sum of grains over
@@ -23,12 +28,13 @@ import sys
 from analysis import readers
 
 
-def sleepers_by_time(path):
-    """[(time, sleepers, atoms)] of every thermo row with Time and f_sleep[1] in a
-    LAMMPS log; atoms None where the rows have no Atoms column."""
-    rows = [(r["Time"], r["f_sleep[1]"], r.get("Atoms")) for r in readers.read_thermo(path) if "f_sleep[1]" in r]
+def sleepers_by_time(path, column="f_sleep[1]"):
+    """[(time, sleepers, atoms)] of every thermo row with Time and `column` (the
+    sleepers, or the grains that could sleep) in a LAMMPS log; atoms None where
+    the rows have no Atoms column."""
+    rows = [(r["Time"], r[column], r.get("Atoms")) for r in readers.read_thermo(path) if column in r]
     if not rows:
-        raise ValueError(f"{path}: no thermo rows with Time and f_sleep[1]")
+        raise ValueError(f"{path}: no thermo rows with Time and {column}")
     return rows
 
 
@@ -58,10 +64,12 @@ def main(argv=None):
     ap.add_argument("--grains", type=int, help="grains in the fix's group (rows without Atoms)")
     ap.add_argument("--weight", type=float, default=0.27, help="a sleeper's cost, an awake grain 1")
     ap.add_argument("--target", type=float, default=5.0)
+    ap.add_argument("--column", default="f_sleep[1]",
+                    help="the thermo column of the sleepers (c_probe_slow: the slow grains of a run without)")
     args = ap.parse_args(argv)
     try:
         for path in args.logs:
-            rows = sleepers_by_time(path)
+            rows = sleepers_by_time(path, args.column)
             s = fraction_asleep(rows, args.grains)
             print(f"{path}: {len(rows)} rows, {rows[0][0]:.3f}-{rows[-1][0]:.3f} s, asleep {s:.3f}; "
                   f"largest saving {largest_saving(s, 0.0):.2f}x (w 0), "

@@ -116,6 +116,14 @@ set_tests_properties(mpi2.deck_release_sleep_balances PROPERTIES FIXTURES_REQUIR
   TIMEOUT 600 PROCESSORS 2
   ENVIRONMENT "BED_FROM=${DECK_OUT}/tiny;LAUNCH=${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS};LOG_GREP=^balance 1.05 shift x 20 1.02 weight group 2 intruder 0.06 sleep_asleep 0.27;${MPI_TEST_ENV}"
   PASS_REGULAR_EXPRESSION "deck release: ok")
+# the probe counts the grains (600 in the tiny bed), not the intruder's shell
+# spheres: at 1e9 m/s every grain is slower
+add_test(NAME deck.release_probe_counts_the_grains
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
+          ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/probe release -var sleep_probe 1e9 -var maxtime 0.01)
+set_tests_properties(deck.release_probe_counts_the_grains PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 300
+  ENVIRONMENT "BED_FROM=${DECK_OUT}/tiny;MIN_ROWS=2;LOG_GREP=^ +[0-9]+ +[-0-9.e+]+( +[-0-9.e+]+){5} +600 +[-0-9.e+]+ *$"
+  PASS_REGULAR_EXPRESSION "deck release: ok")
 foreach(mu 0.9 0.05)
   add_test(NAME deck.release_stiff_mu${mu}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
@@ -248,6 +256,7 @@ set(BAD_DECK_VALUES
   "pour|sleep|maybe|ERROR: sleep = maybe: give yes or no"
   "pour|sleep_scan|both|ERROR: sleep_scan = both: give auto, wakers or sleepers"
   "pour|sleep_steady|0|ERROR: sleep_steady = 0: give a fraction of a grain weight in .0, 10."
+  "pour|sleep_probe|-1|ERROR: sleep_probe = -1: give a speed > 0 m/s, or 0 for no column"
   "pour|styles|fast|ERROR: styles = fast: give plugin or stock"
   "pour|pair|stock|ERROR: -var pair, walls and rigid are one switch now: -var styles plugin .the default. or stock"
   "pour|walls|cell|ERROR: -var pair, walls and rigid are one switch now"

@@ -664,6 +664,16 @@ def test_sleep_bound_reads_the_sleepers_and_bounds_the_saving(tmp_path):
     assert abs(sleep_bound.asleep_needed(5.0, 0.0) - 0.8) < 1e-12
     assert abs(sleep_bound.asleep_needed(5.0, 0.2) - 1.0) < 1e-12
     assert sleep_bound.main(["--grains", "100", str(log)]) == 0
+    # the probe's column of a run without the fix: 40 and 60 of 100 grains slow
+    probe = tmp_path / "log.probe"
+    probe.write_text("   Step          Time        c_intr[4]     c_probe_slow\n"
+                     "        10   0.01           0.1            40\n"
+                     "        20   0.02           0.2            60\n")
+    rows = sleep_bound.sleepers_by_time(probe, "c_probe_slow")
+    assert abs(sleep_bound.fraction_asleep(rows, 100) - 0.5) < 1e-12
+    with pytest.raises(ValueError, match="no thermo rows with Time and f_sleep"):
+        sleep_bound.sleepers_by_time(probe)
+    assert sleep_bound.main(["--grains", "100", "--column", "c_probe_slow", str(probe)]) == 0
     empty = tmp_path / "log.none"
     empty.write_text("Loop time of 1.0 on 1 procs for 10 steps with 100 atoms\n")
     assert sleep_bound.main(["--grains", "100", str(empty)]) == 2
