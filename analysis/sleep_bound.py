@@ -30,9 +30,15 @@ from analysis import readers
 
 def sleepers_by_time(path, column="f_sleep[1]"):
     """[(time, sleepers, atoms)] of every thermo row with Time and `column` (the
-    sleepers, or the grains that could sleep) in a LAMMPS log; atoms None where
-    the rows have no Atoms column."""
-    rows = [(r["Time"], r[column], r.get("Atoms")) for r in readers.read_thermo(path) if column in r]
+    sleepers, or the grains that could sleep) in a LAMMPS log, each step once;
+    atoms None where the rows have no Atoms column."""
+    rows, last_step = [], None
+    for r in readers.read_thermo(path):
+        # a run's first row repeats the step the run before it ended on
+        if column not in r or r["Step"] == last_step:
+            continue
+        rows.append((r["Time"], r[column], r.get("Atoms")))
+        last_step = r["Step"]
     if not rows:
         raise ValueError(f"{path}: no thermo rows with Time and {column}")
     return rows

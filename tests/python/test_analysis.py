@@ -666,8 +666,12 @@ def test_sleep_bound_reads_the_sleepers_and_bounds_the_saving(tmp_path):
     assert sleep_bound.main(["--grains", "100", str(log)]) == 0
     # the probe's column of a run without the fix: 40 and 60 of 100 grains slow
     probe = tmp_path / "log.probe"
+    # (the step a run ends on, printed again by the next run's first row, counts once)
     probe.write_text("   Step          Time        c_intr[4]     c_probe_slow\n"
                      "        10   0.01           0.1            40\n"
+                     "        20   0.02           0.2            60\n"
+                     "Loop time of 2.0 on 1 procs for 10 steps with 100 atoms\n"
+                     "   Step          Time        c_intr[4]     c_probe_slow\n"
                      "        20   0.02           0.2            60\n")
     rows = sleep_bound.sleepers_by_time(probe, "c_probe_slow")
     assert abs(sleep_bound.fraction_asleep(rows, 100) - 0.5) < 1e-12
