@@ -73,11 +73,12 @@ def main(argv=None):
     ap.add_argument("--column", default="f_sleep[1]",
                     help="the thermo column of the sleepers (c_probe_slow: the slow grains of a run without)")
     args = ap.parse_args(argv)
+    what = "asleep" if args.column == "f_sleep[1]" else f"{args.column} fraction"
     try:
         for path in args.logs:
             rows = sleepers_by_time(path, args.column)
             s = fraction_asleep(rows, args.grains)
-            print(f"{path}: {len(rows)} rows, {rows[0][0]:.3f}-{rows[-1][0]:.3f} s, asleep {s:.3f}; "
+            print(f"{path}: {len(rows)} rows, {rows[0][0]:.3f}-{rows[-1][0]:.3f} s, {what} {s:.3f}; "
                   f"largest saving {largest_saving(s, 0.0):.2f}x (w 0), "
                   f"{largest_saving(s, args.weight):.2f}x (w {args.weight})")
     except (OSError, ValueError) as e:
