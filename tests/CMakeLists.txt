@@ -98,14 +98,20 @@ add_test(NAME deck.relax_only_writes_the_bed
           ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/relaxed relax -var mu 0.3)
 set_tests_properties(deck.relax_only_writes_the_bed PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 300
   ENVIRONMENT "BED_FROM=${DECK_OUT}/tiny" PASS_REGULAR_EXPRESSION "deck relax: ok")
+# a short release on 1 rank into a copy of the tiny bed, in DECK_OUT/OUT: its
+# output must match PASS; ENV: more of deck_test.sh's environment; then the
+# deck's -var pairs
+function(tiny_release_test name out pass env)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
+            ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/${out} release ${ARGN})
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 300
+    ENVIRONMENT "BED_FROM=${DECK_OUT}/tiny;${env}" PASS_REGULAR_EXPRESSION "${pass}")
+endfunction()
 # a release ends once the intruder's bottom is within floor_gap of the floor:
 # the tiny bed is 16 mm deep, so 20 mm ends it at the first check (1 ms)
-add_test(NAME deck.release_ends_on_the_floor
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
-          ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/floor release -var floor_gap 0.02 -var maxtime 0.01)
-set_tests_properties(deck.release_ends_on_the_floor PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 300
-  ENVIRONMENT "BED_FROM=${DECK_OUT}/tiny;MIN_ROWS=2"
-  PASS_REGULAR_EXPRESSION "RELEASE time 0.0010 s .* on_floor 1 ")
+tiny_release_test(deck.release_ends_on_the_floor floor "RELEASE time 0.0010 s .* on_floor 1 "
+  "MIN_ROWS=2" -var floor_gap 0.02 -var maxtime 0.01)
 # with sleeping grains the release balances its 2 ranks by default, a
 # sleeper weighing balance_sleeper (0.27) of an awake grain
 add_test(NAME mpi2.deck_release_sleep_balances
@@ -118,12 +124,9 @@ set_tests_properties(mpi2.deck_release_sleep_balances PROPERTIES FIXTURES_REQUIR
   PASS_REGULAR_EXPRESSION "deck release: ok")
 # the probe counts the grains (600 in the tiny bed), not the intruder's shell
 # spheres: at 1e9 m/s every grain is slower
-add_test(NAME deck.release_probe_counts_the_grains
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
-          ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/probe release -var sleep_probe 1e9 -var maxtime 0.01)
-set_tests_properties(deck.release_probe_counts_the_grains PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 300
-  ENVIRONMENT "BED_FROM=${DECK_OUT}/tiny;MIN_ROWS=2;LOG_GREP=^ +[0-9]+ +[-0-9.e+]+( +[-0-9.e+]+){5} +600 +[-0-9.e+]+ *$"
-  PASS_REGULAR_EXPRESSION "deck release: ok")
+tiny_release_test(deck.release_probe_counts_the_grains probe "deck release: ok"
+  "MIN_ROWS=2;LOG_GREP=^ +[0-9]+ +[-0-9.e+]+( +[-0-9.e+]+){5} +600 +[-0-9.e+]+ *$"
+  -var sleep_probe 1e9 -var maxtime 0.01)
 foreach(mu 0.9 0.05)
   add_test(NAME deck.release_stiff_mu${mu}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
