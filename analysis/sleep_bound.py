@@ -9,9 +9,9 @@ do; or, with --column c_probe_slow, of a run of the decks with -var sleep_probe
 V and sleep no, whose column counts the grains slower than V (speed and
 |omega| r) at each row: a sleeping run that follows the run without sleeping
 grains has no more asleep, so its bound holds for fix sleep at speed V whatever
-its other thresholds. The grains of a row are its `Atoms` column where there is one (a pour's,
-whose atoms are all grains), else N (a release's, the intruder's atoms left
-out). Rows are evenly spaced in steps, and a step's work grows with its grains,
+its other thresholds. The grains of a row are its `Atoms` column where there is
+one (a pour's, whose atoms are all grains), else N (a release's, the intruder's
+atoms left out). Rows are evenly spaced in steps, and a step's work grows with its grains,
 so the fraction asleep over the run is s = sum of sleepers / sum of grains over
 the rows. A step costs at least what its awake grains and the pairs with an
 awake grain cost without the fix (pair, integrator and walls work per grain or
