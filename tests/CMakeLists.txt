@@ -98,9 +98,9 @@ add_test(NAME deck.relax_only_writes_the_bed
           ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/relaxed relax -var mu 0.3)
 set_tests_properties(deck.relax_only_writes_the_bed PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 300
   ENVIRONMENT "BED_FROM=${DECK_OUT}/tiny" PASS_REGULAR_EXPRESSION "deck relax: ok")
-# a short release on 1 rank into a copy of the tiny bed, in DECK_OUT/OUT: its
-# output must match PASS; ENV: more of deck_test.sh's environment; then the
-# deck's -var pairs
+# a short release into a copy of the tiny bed, in DECK_OUT/OUT: its output
+# must match PASS; ENV: more of deck_test.sh's environment (LAUNCH for more
+# ranks); then the deck's -var pairs
 function(tiny_release_test name out pass env)
   add_test(NAME ${name}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
@@ -114,14 +114,10 @@ tiny_release_test(deck.release_ends_on_the_floor floor "RELEASE time 0.0010 s .*
   "MIN_ROWS=2" -var floor_gap 0.02 -var maxtime 0.01)
 # with sleeping grains the release balances its 2 ranks by default, a
 # sleeper weighing balance_sleeper (0.27) of an awake grain
-add_test(NAME mpi2.deck_release_sleep_balances
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
-          ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/sleep_balance release -var sleep yes
-          -var sleep_time 1e-3 -var sleep_force 10 -var maxtime 0.01)
-set_tests_properties(mpi2.deck_release_sleep_balances PROPERTIES FIXTURES_REQUIRED tiny_bed
-  TIMEOUT 600 PROCESSORS 2
-  ENVIRONMENT "BED_FROM=${DECK_OUT}/tiny;LAUNCH=${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS};LOG_GREP=^balance 1.05 shift x 20 1.02 weight group 2 intruder 0.06 sleep_asleep 0.27;${MPI_TEST_ENV}"
-  PASS_REGULAR_EXPRESSION "deck release: ok")
+tiny_release_test(mpi2.deck_release_sleep_balances sleep_balance "deck release: ok"
+  "LAUNCH=${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS};LOG_GREP=^balance 1.05 shift x 20 1.02 weight group 2 intruder 0.06 sleep_asleep 0.27;${MPI_TEST_ENV}"
+  -var sleep yes -var sleep_time 1e-3 -var sleep_force 10 -var maxtime 0.01)
+set_tests_properties(mpi2.deck_release_sleep_balances PROPERTIES TIMEOUT 600 PROCESSORS 2)
 # the probe counts the grains (600 in the tiny bed), not the intruder's shell
 # spheres: at 1e9 m/s every grain is slower
 tiny_release_test(deck.release_probe_counts_the_grains probe "deck release: ok"
