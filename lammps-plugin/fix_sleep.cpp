@@ -7,7 +7,7 @@
 /* ----------------------------------------------------------------------
    fix sleep
 
-   fix ID group sleep [speed v] [time t] [force f] [steady s] [scan pairs|auto|wakers|sleepers]
+   fix ID group sleep [speed v] [time t] [force f] [steady s] [scan auto|wakers|sleepers]
 
    A grain of the group that has been slow (speed and the surface speed of
    its spin, |omega| r, below v) and steady (net force below s of its
@@ -37,13 +37,11 @@
      one with an awake atom is: without that, every state change would wake
      the neighbours (deep in a bed a contact carries many weights).
 
-   The touch tests run over the pair style's own half list (scan pairs):
-   no list of the fix's own is built, and each pair marks both of its
-   atoms, the ghosts' marks added into their owners. Or over a full list
-   of the fix's own, from the wakers' or the sleepers' side, whichever
-   holds fewer neighbors in total (scan auto), or a fixed side (scan
-   wakers, sleepers). The same overlapping pairs in every scan, so the
-   same wakes and the same run.
+   The touch test runs over the full neighbor lists of the wakers or of
+   the sleepers, whichever hold fewer neighbors in total (scan auto): the
+   same pairs either way, so the same wakes; a plunge moves most of a bed
+   (few sleepers), a bed at rest has few wakers. scan wakers or sleepers
+   fixes the side (for benchmarks and tests).
 
    Defaults, from the grains and gravity (|g| from every fix gravity, in
    the unit style's acceleration), with r_min the smallest radius in the
@@ -72,7 +70,6 @@
 #include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
-#include "pair.h"
 #include "update.h"
 
 #include <cmath>
@@ -84,12 +81,12 @@ using namespace FixConst;
 // per-atom values in exchange and restart buffers: asleep, slow, loadref[6], changed
 static constexpr int NPERATOM = 9;
 static constexpr double BIG = 1.0e30;
-enum { SCAN_PAIRS, SCAN_AUTO, SCAN_WAKERS, SCAN_SLEEPERS };
+enum { SCAN_AUTO, SCAN_WAKERS, SCAN_SLEEPERS };
 
 FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), speed(0.0), sleep_time(0.0), force_frac(0.1), steady_frac(0.1), speed_set(false),
-    time_set(false), scan(SCAN_PAIRS), gmag(0.0), nsleep(1), slow(nullptr), loadref(nullptr),
-    changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), now_changed(nullptr), nmax_request(0),
+    time_set(false), scan(SCAN_AUTO), gmag(0.0), nsleep(1), slow(nullptr), loadref(nullptr),
+    changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), nmax_request(0),
     list(nullptr), nfell(0), nwoke_touch(0), nwoke_force(0), derived(false)
 {
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag || !atom->rmass_flag)
@@ -99,16 +96,14 @@ FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
   while (iarg < narg) {
     if (iarg + 2 > narg) error->all(FLERR, "Fix sleep: keyword {} needs a value", arg[iarg]);
     if (strcmp(arg[iarg], "scan") == 0) {
-      if (strcmp(arg[iarg + 1], "pairs") == 0)
-        scan = SCAN_PAIRS;
-      else if (strcmp(arg[iarg + 1], "auto") == 0)
+      if (strcmp(arg[iarg + 1], "auto") == 0)
         scan = SCAN_AUTO;
       else if (strcmp(arg[iarg + 1], "wakers") == 0)
         scan = SCAN_WAKERS;
       else if (strcmp(arg[iarg + 1], "sleepers") == 0)
         scan = SCAN_SLEEPERS;
       else
-        error->all(FLERR, "Fix sleep scan must be pairs, auto, wakers or sleepers, got {}", arg[iarg + 1]);
+        error->all(FLERR, "Fix sleep scan must be auto, wakers or sleepers, got {}", arg[iarg + 1]);
       iarg += 2;
       continue;
     }
@@ -176,7 +171,6 @@ FixSleep::~FixSleep()
   memory->destroy(request);
   memory->destroy(reref);
   memory->destroy(waker);
-  memory->destroy(now_changed);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -242,11 +236,10 @@ void FixSleep::init()
                  id, fix->id, fix->style);
   }
 
-  // scan pairs reads the pair style's list. The others: a full list to the
-  // largest grains' cutoff, not of the size kind: LAMMPS 4Feb2025 would take
-  // a full size list as the parent of other size lists (compute
-  // contact/atom's), a derivation it cannot build
-  if (scan != SCAN_PAIRS) neighbor->add_request(this, NeighConst::REQ_FULL);
+  // a full list to the largest grains' cutoff, not of the size kind: LAMMPS
+  // 4Feb2025 would take a full size list as the parent of other size lists
+  // (compute contact/atom's), a derivation it cannot build
+  neighbor->add_request(this, NeighConst::REQ_FULL);
   derive_defaults();
 }
 
@@ -254,7 +247,7 @@ void FixSleep::init()
 
 void FixSleep::init_list(int /*id*/, NeighList *ptr)
 {
-  if (scan != SCAN_PAIRS) list = ptr;
+  list = ptr;
 }
 
 /* ----------------------------------------------------------------------
@@ -328,11 +321,9 @@ void FixSleep::grow_request()
     memory->destroy(request);
     memory->destroy(reref);
     memory->destroy(waker);
-    memory->destroy(now_changed);
     memory->create(request, nmax_request, "sleep:request");
     memory->create(reref, nmax_request, "sleep:reref");
     memory->create(waker, nmax_request, "sleep:waker");
-    memory->create(now_changed, nmax_request, "sleep:now_changed");
   }
 }
 
@@ -380,38 +371,6 @@ bool FixSleep::touched_by_waker(int j)
   return false;
 }
 
-/* ----------------------------------------------------------------------
-   scan pairs: request[] = 1 on both atoms of every overlapping pair of the
-   pair style's half list whose other atom has flag set and, where
-   sleepers_only, on sleepers only; the ghosts' requests added into their
-   owners (a pair with a ghost is in one rank's list with newton on, in
-   both with it off: either way every owned atom gets its marks)
-------------------------------------------------------------------------- */
-
-void FixSleep::mark_pairs(const int *flag, bool sleepers_only)
-{
-  double **x = atom->x;
-  const double *radius = atom->radius;
-  const int *mask = atom->mask;
-  const int nall = atom->nlocal + atom->nghost;
-  const int bits = sleepers_only ? sleepbit : ~0;
-  for (int i = 0; i < nall; i++) request[i] = 0.0;
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int *jlist = list->firstneigh[i];
-    const bool fi = flag[i], mi = mask[i] & bits;
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const bool to_j = fi && (mask[j] & bits), to_i = flag[j] && mi;
-      if ((to_j || to_i) && overlap(x, radius, i, j)) {
-        if (to_j) request[j] = 1.0;
-        if (to_i) request[i] = 1.0;
-      }
-    }
-  }
-  comm->reverse_comm(this);
-}
-
 /* ---------------------------------------------------------------------- */
 
 void FixSleep::wake_by_touch(int i)
@@ -432,7 +391,6 @@ void FixSleep::wake_by_touch(int i)
 void FixSleep::pre_force(int /*vflag*/)
 {
   grow_request();
-  if (scan == SCAN_PAIRS) list = force->pair->list;
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const bigint step = update->ntimestep;
@@ -479,13 +437,8 @@ void FixSleep::pre_force(int /*vflag*/)
   // scan and the candidates'
   const bool touch_test = derived && anyasleep;
   const bool by_wakers = scan == SCAN_WAKERS || (scan == SCAN_AUTO && all[0] <= all[1]);
-  if (anycandidate || (touch_test && (scan == SCAN_PAIRS || !by_wakers)))
+  if (anycandidate || (touch_test && !by_wakers))
     for (int i = nlocal; i < nall; i++) waker[i] = is_waker(i);
-
-  if (scan == SCAN_PAIRS) {
-    pre_force_pairs(touch_test, anycandidate, anyasleep);
-    return;
-  }
 
   if (touch_test) {
     if (by_wakers) {
@@ -525,37 +478,6 @@ void FixSleep::pre_force(int /*vflag*/)
   for (int i = 0; i < nlocal; i++) reref[i] = (anyasleep && request[i] > 0.0) || changed[i] == step;
 
   comm->forward_comm(this);
-}
-
-/* ----------------------------------------------------------------------
-   pre_force's tests over the pair style's half list (scan pairs): the same
-   wakes, holds and new references as over the full lists
-------------------------------------------------------------------------- */
-
-void FixSleep::pre_force_pairs(bool touch_test, bool anycandidate, bool anyasleep)
-{
-  const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
-  const bigint step = update->ntimestep;
-  const int *mask = atom->mask;
-
-  if (touch_test || anycandidate) {
-    mark_pairs(waker, false);
-    if (touch_test)
-      for (int i = 0; i < nlocal; i++)
-        if (request[i] > 0.0 && (mask[i] & sleepbit)) wake_by_touch(i);
-    for (const int i : candidates)
-      if (request[i] > 0.0) slow[i] = MIN(slow[i], static_cast<double>(nsleep) - 2.0);
-  }
-
-  // the states, and which atoms changed for this step, to the ghosts; then
-  // the sleepers touching one that changed
-  comm->forward_comm(this);
-  if (anyasleep) {
-    for (int i = 0; i < nall; i++) now_changed[i] = changed[i] == step;
-    mark_pairs(now_changed, true);
-  }
-  for (int i = 0; i < nlocal; i++) reref[i] = (anyasleep && request[i] > 0.0) || changed[i] == step;
 }
 
 /* ----------------------------------------------------------------------
@@ -668,7 +590,7 @@ double FixSleep::compute_vector(int n)
 double FixSleep::memory_usage()
 {
   return (double) atom->nmax * NPERATOM * sizeof(double) +
-      (double) nmax_request * (sizeof(double) + 3 * sizeof(int));
+      (double) nmax_request * (sizeof(double) + 2 * sizeof(int));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -771,18 +693,13 @@ int FixSleep::size_restart(int /*nlocal*/)
 }
 
 /* ----------------------------------------------------------------------
-   forward: an owned atom's state to its ghosts (the sleep bit of their
-   mask), and whether it changed for this step (1 asleep, + 2 changed)
+   forward: an owned atom's state to its ghosts (the sleep bit of their mask)
 ------------------------------------------------------------------------- */
 
 int FixSleep::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/, int * /*pbc*/)
 {
   const int *mask = atom->mask;
-  const double step = update->ntimestep;
-  for (int k = 0; k < n; k++) {
-    const int i = list_[k];
-    buf[k] = ((mask[i] & sleepbit) ? 1.0 : 0.0) + (changed[i] == step ? 2.0 : 0.0);
-  }
+  for (int k = 0; k < n; k++) buf[k] = (mask[list_[k]] & sleepbit) ? 1.0 : 0.0;
   return n;
 }
 
@@ -790,12 +707,7 @@ int FixSleep::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/
 
 void FixSleep::unpack_forward_comm(int n, int first, double *buf)
 {
-  const double step = update->ntimestep;
-  for (int k = 0; k < n; k++) {
-    const int state = static_cast<int>(buf[k]);
-    set_asleep(first + k, state & 1);
-    changed[first + k] = (state & 2) ? step : -1.0;
-  }
+  for (int k = 0; k < n; k++) set_asleep(first + k, buf[k] > 0.0);
 }
 
 /* ----------------------------------------------------------------------

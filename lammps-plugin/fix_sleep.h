@@ -58,7 +58,7 @@ class FixSleep : public Fix {
   double force_frac;     // a sleeper's load unchanged within this fraction of its weight (torque: times its radius)
   double steady_frac;    // steady: net force (torque) below this fraction of its weight (times its radius)
   bool speed_set, time_set;
-  int scan;              // the list the touch tests run over (SCAN_*)
+  int scan;              // side of the contacts the touch test runs over (SCAN_*)
   double gmag;           // |g| of the fix gravity (force per mass units)
   bigint nsleep;         // sleep_time in steps
 
@@ -70,7 +70,6 @@ class FixSleep : public Fix {
   double *request;       // wake (pre_force) or re-reference (then) requested by a neighbour
   int *reref;            // take a new reference at this step's end instead of testing
   int *waker;            // awake and faster than speed, or outside the group: wakes what it touches
-  int *now_changed;      // changed state for this step (scan pairs)
   std::vector<int> candidates;    // owned grains that may fall asleep at this step's end
   int nmax_request;
 
@@ -83,8 +82,6 @@ class FixSleep : public Fix {
   void set_asleep(int, bool);
   void grow_request();
   void request_touching_sleepers(int);
-  void mark_pairs(const int *, bool);
-  void pre_force_pairs(bool, bool, bool);
   bool touched_by_waker(int);
   void wake_by_touch(int);
   void derive_defaults();

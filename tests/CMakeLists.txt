@@ -253,7 +253,7 @@ set(BAD_DECK_VALUES
   "pour|gap|0.001|ERROR: gap = 0.001: the cell gap must be >= 2 rhi = 0.0065 m"
   "pour|safety|2|ERROR: safety = 2: the stability fraction must be in"
   "pour|sleep|maybe|ERROR: sleep = maybe: give yes or no"
-  "pour|sleep_scan|both|ERROR: sleep_scan = both: give pairs, auto, wakers or sleepers"
+  "pour|sleep_scan|both|ERROR: sleep_scan = both: give auto, wakers or sleepers"
   "pour|sleep_steady|0|ERROR: sleep_steady = 0: give a fraction of a grain weight in .0, 10."
   "pour|sleep_probe|-1|ERROR: sleep_probe = -1: give a speed > 0 m/s, or 0 for no column"
   "pour|styles|fast|ERROR: styles = fast: give plugin or stock"

@@ -143,20 +143,14 @@ TEST_F(Parallel, IntruderTrajectoryIsTheSameOnOneAndTwoRanks)
 // then a shell cylinder dropped onto it wakes what it hits (the layer
 // straddles the rank boundary, so sleepers and wakers are ghosts of each
 // other's ranks); the same sleepers, wakes and intruder trajectory. The
-// touch tests run over the pair style's half list or over the wakers' or the
-// sleepers' full lists (scan): the same pairs in each, so each pairing of
-// scans gives the same run. A pair with a ghost is in one rank's half list
-// with newton on, in both with it off: both are run.
-struct ScanPair {
-  const char *two_ranks, *one_rank;    // fix sleep's scan on 2 ranks, on 1 rank
-  const char *newton;
-};
+// touch test runs over the wakers' or the sleepers' neighbor lists (scan):
+// the same pairs either way, so each pairing of scans gives the same run.
+using ScanPair = std::pair<const char *, const char *>;    // fix sleep's scan on 2 ranks, on 1 rank
 class ParallelSleep : public Parallel, public ::testing::WithParamInterface<ScanPair> {};
 
 TEST_P(ParallelSleep, SleepingGrainsAreTheSameOnOneAndTwoRanks)
 {
-  std::vector<std::string> deck = std::vector<std::string>{std::string("newton ") + GetParam().newton} +
-                                  cell(0.04, 0.02, 0.06);
+  std::vector<std::string> deck = cell(0.04, 0.02, 0.06);
   for (auto &l : deck)
     if (l == "pair_style granular") l = "pair_style granular/hertz/mindlin";
   auto with_scan = [&](const char *scan) {
@@ -165,8 +159,8 @@ TEST_P(ParallelSleep, SleepingGrainsAreTheSameOnOneAndTwoRanks)
            std::vector<std::string>{"thermo_style custom step c_intr[1] c_intr[5] f_sleep[1]", "thermo 500",
                                     "run 12000"};
   };
-  run(all, with_scan(GetParam().two_ranks));
-  run(one, with_scan(GetParam().one_rank));
+  run(all, with_scan(GetParam().first));
+  run(one, with_scan(GetParam().second));
   auto get = [](LAMMPS_NS::LAMMPS *l, const std::string &v) {
     return l->input->variable->compute_equal(v);
   };
@@ -189,16 +183,12 @@ TEST_P(ParallelSleep, SleepingGrainsAreTheSameOnOneAndTwoRanks)
   }
 }
 
-// 2 ranks, 1 rank: the half list against itself and against each full-list
-// side, the choice by work, and each fixed side against the other
+// 2 ranks, 1 rank: the choice by work, and each fixed side against the other
 INSTANTIATE_TEST_SUITE_P(Scan, ParallelSleep,
-                         ::testing::Values(ScanPair{"pairs", "pairs", "on"}, ScanPair{"pairs", "pairs", "off"},
-                                           ScanPair{"pairs", "wakers", "on"}, ScanPair{"sleepers", "pairs", "off"},
-                                           ScanPair{"auto", "auto", "on"}, ScanPair{"sleepers", "wakers", "on"},
-                                           ScanPair{"wakers", "sleepers", "on"}),
+                         ::testing::Values(std::make_pair("auto", "auto"), std::make_pair("sleepers", "wakers"),
+                                           std::make_pair("wakers", "sleepers")),
                          [](const ::testing::TestParamInfo<ScanPair> &p) {
-                           return std::string(p.param.two_ranks) + "_" + p.param.one_rank + "_newton_" +
-                               p.param.newton;
+                           return std::string(p.param.first) + "_" + p.param.second;
                          });
 
 }    // namespace

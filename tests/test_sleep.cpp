@@ -358,7 +358,7 @@ INSTANTIATE_TEST_SUITE_P(Keywords, SleepErrorTest,
                                            BadInput{"steady 0", "steady must be in (0, 10]"},
                                            BadInput{"steady 11", "steady must be in (0, 10]"},
                                            BadInput{"speed", "keyword speed needs a value"},
-                                           BadInput{"scan both", "scan must be pairs, auto, wakers or sleepers"},
+                                           BadInput{"scan both", "scan must be auto, wakers or sleepers"},
                                            BadInput{"sleepy 1", "unknown keyword sleepy"}));
 
 // The scene's requirements: the pair style that skips sleepers, gravity for the weight
