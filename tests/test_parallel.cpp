@@ -14,7 +14,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <utility>
 
 namespace {
 
@@ -145,12 +144,18 @@ TEST_F(Parallel, IntruderTrajectoryIsTheSameOnOneAndTwoRanks)
 // other's ranks); the same sleepers, wakes and intruder trajectory. The
 // touch test runs over the wakers' or the sleepers' neighbor lists (scan):
 // the same pairs either way, so each pairing of scans gives the same run.
-using ScanPair = std::pair<const char *, const char *>;    // fix sleep's scan on 2 ranks, on 1 rank
+// With newton on a contact with a ghost is computed on one of its ranks,
+// with it off (the decks') on both: both are run.
+struct ScanPair {
+  const char *two_ranks, *one_rank;    // fix sleep's scan on 2 ranks, on 1 rank
+  const char *newton;
+};
 class ParallelSleep : public Parallel, public ::testing::WithParamInterface<ScanPair> {};
 
 TEST_P(ParallelSleep, SleepingGrainsAreTheSameOnOneAndTwoRanks)
 {
-  std::vector<std::string> deck = cell(0.04, 0.02, 0.06);
+  std::vector<std::string> deck =
+      std::vector<std::string>{std::string("newton ") + GetParam().newton} + cell(0.04, 0.02, 0.06);
   for (auto &l : deck)
     if (l == "pair_style granular") l = "pair_style granular/hertz/mindlin";
   auto with_scan = [&](const char *scan) {
@@ -159,8 +164,8 @@ TEST_P(ParallelSleep, SleepingGrainsAreTheSameOnOneAndTwoRanks)
            std::vector<std::string>{"thermo_style custom step c_intr[1] c_intr[5] f_sleep[1]", "thermo 500",
                                     "run 12000"};
   };
-  run(all, with_scan(GetParam().first));
-  run(one, with_scan(GetParam().second));
+  run(all, with_scan(GetParam().two_ranks));
+  run(one, with_scan(GetParam().one_rank));
   auto get = [](LAMMPS_NS::LAMMPS *l, const std::string &v) {
     return l->input->variable->compute_equal(v);
   };
@@ -185,10 +190,12 @@ TEST_P(ParallelSleep, SleepingGrainsAreTheSameOnOneAndTwoRanks)
 
 // 2 ranks, 1 rank: the choice by work, and each fixed side against the other
 INSTANTIATE_TEST_SUITE_P(Scan, ParallelSleep,
-                         ::testing::Values(std::make_pair("auto", "auto"), std::make_pair("sleepers", "wakers"),
-                                           std::make_pair("wakers", "sleepers")),
+                         ::testing::Values(ScanPair{"auto", "auto", "on"}, ScanPair{"auto", "auto", "off"},
+                                           ScanPair{"sleepers", "wakers", "on"},
+                                           ScanPair{"wakers", "sleepers", "off"}),
                          [](const ::testing::TestParamInfo<ScanPair> &p) {
-                           return std::string(p.param.first) + "_" + p.param.second;
+                           return std::string(p.param.two_ranks) + "_" + p.param.one_rank + "_newton_" +
+                               p.param.newton;
                          });
 
 }    // namespace
