@@ -78,39 +78,35 @@ def _relative_range(sweep, key):
 
 
 def floor_reached(mu):
+    """The paper's "for mu <= 0.1 the intruder hits the bottom; for mu >= 0.25
+    the motion stops before reaching the floor", judged at each mu on its own:
+    a fraction pooled over mu >= 0.25 would let the stopped runs at 0.5 and 0.9
+    hide a 0.25 whose runs all land. A mu with 80 % or more of its runs on the
+    floor counts as landing, one with 20 % or less as stopping; one mu on the
+    wrong side refutes the claim, every mu on its own side confirms it."""
     claim = "floor reached for mu <= 0.1, not for mu >= 0.25"
-    low = [r for v, rs in mu.items() if v <= 0.1 for r in rs]
-    high = [r for v, rs in mu.items() if v >= 0.25 for r in rs]
-    if not low and not high:
+    sides = (("mu <= 0.1", True, {v: rs for v, rs in mu.items() if v <= 0.1 and rs}),
+             ("mu >= 0.25", False, {v: rs for v, rs in mu.items() if v >= 0.25 and rs}))
+    if not any(side for _, _, side in sides):
         return (claim, "missing mu values", "undecided")
-    # one side alone can refute the claim, not confirm it
-    decided = [rs for rs in (low, high) if rs and not cut_runs(rs)]
+    # a side with a cut run says nothing; one side alone can refute the claim, not confirm it
+    decided = [(lands, side) for _, lands, side in sides
+               if side and not any(cut_runs(rs) for rs in side.values())]
     if not decided:
-        return _undecided_by_cut(claim, [low, high])
-    parts, refuted = [], False
-    if low and not cut_runs(low):
-        fl = _frac_floor(low)
-        parts.append(f"floor reached in {fl:.0%} of runs with mu <= 0.1")
-        refuted |= fl <= 0.2
-    if high and not cut_runs(high):
-        fh = _frac_floor(high)
-        parts.append(f"{fh:.0%} with mu >= 0.25")
-        refuted |= fh >= 0.8
-    cut = cut_runs(low) + cut_runs(high)
-    missing = [name for name, rs in (("mu <= 0.1", low), ("mu >= 0.25", high)) if not rs]
+        return _undecided_by_cut(claim, [rs for _, _, side in sides for rs in side.values()])
+    parts, refuted, confirmed = [], False, len(decided) == 2
+    for lands, side in decided:
+        for v, rs in sorted(side.items()):
+            f = _frac_floor(rs)
+            parts.append(f"mu {v:g}: {f:.0%} of {len(rs)} on the floor")
+            refuted |= f <= 0.2 if lands else f >= 0.8
+            confirmed &= f >= 0.8 if lands else f <= 0.2
+    cut = sum(cut_runs(rs) for _, _, side in sides for rs in side.values())
     if cut:
         parts.append(f"{cut} runs cut off (neither at rest nor on the floor)")
-    if missing:
-        parts.append(f"no runs with {missing[0]}")
-    measured = ", ".join(parts)
-    if refuted:
-        verdict = "fails"
-    elif len(decided) < 2 or cut:
-        verdict = "undecided"
-    else:
-        fl, fh = _frac_floor(low), _frac_floor(high)
-        verdict = "holds" if fl >= 0.8 and fh <= 0.2 else "undecided"
-    return (claim, measured, verdict)
+    parts += [f"no runs with {name}" for name, _, side in sides if not side]
+    verdict = "fails" if refuted else ("holds" if confirmed else "undecided")
+    return (claim, ", ".join(parts), verdict)
 
 
 def depth_decreases_with_mu(mu):

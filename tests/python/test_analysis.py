@@ -178,10 +178,26 @@ def test_high_friction_on_the_floor_refutes_the_floor_claim_alone():
     landed = {0.5: runs(0.39, 0.05, True, seed=1), 0.9: runs(0.39, 0.05, True, seed=2)}
     rows = {r[0]: r for r in claims.check_all({"mu": landed})}
     row = rows["floor reached for mu <= 0.1, not for mu >= 0.25"]
-    assert row[2] == "fails" and "100% with mu >= 0.25" in row[1] and "no runs with mu <= 0.1" in row[1]
+    assert row[2] == "fails" and "mu 0.5: 100% of 10 on the floor" in row[1] and "no runs with mu <= 0.1" in row[1]
     stopped = {0.5: runs(0.20, 0.05, False, seed=1), 0.9: runs(0.15, 0.05, False, seed=2)}
     rows = {r[0]: r[2] for r in claims.check_all({"mu": stopped})}
     assert rows["floor reached for mu <= 0.1, not for mu >= 0.25"] == "undecided"
+
+
+def test_one_landing_mu_refutes_the_floor_claim_whatever_the_others():
+    # mu 0.25 lands in both of its runs, 0.5, 0.9 and 1.0 stop in all of theirs: pooled over
+    # mu >= 0.25 that is 2 of 8 (25 %), but the paper says the motion stops at every mu >= 0.25
+    mu = {0.05: runs(0.38, 0.02, True, n=2), 0.25: runs(0.39, 0.07, True, n=2, seed=1),
+          0.5: runs(0.25, 0.06, False, n=2, seed=2), 0.9: runs(0.13, 0.045, False, n=2, seed=3),
+          1.0: runs(0.12, 0.04, False, n=2, seed=4)}
+    row = {r[0]: r for r in claims.check_all({"mu": mu})}["floor reached for mu <= 0.1, not for mu >= 0.25"]
+    assert row[2] == "fails" and "mu 0.25: 100% of 2 on the floor" in row[1], row
+    # with 0.25 stopping too, every mu is on its side: holds
+    mu[0.25] = runs(0.39, 0.07, False, n=2, seed=1)
+    assert {r[0]: r[2] for r in claims.check_all({"mu": mu})}["floor reached for mu <= 0.1, not for mu >= 0.25"] == "holds"
+    # one of two runs at 0.25 on the floor (50 %): that mu decides nothing
+    mu[0.25] = runs(0.39, 0.07, True, n=1, seed=1) + runs(0.30, 0.07, False, n=1, seed=5)
+    assert {r[0]: r[2] for r in claims.check_all({"mu": mu})}["floor reached for mu <= 0.1, not for mu >= 0.25"] == "undecided"
 
 
 def test_claims_undecided_when_seeds_cannot_tell():
