@@ -186,7 +186,8 @@ def test_high_friction_on_the_floor_refutes_the_floor_claim_alone():
 
 def test_one_landing_mu_refutes_the_floor_claim_whatever_the_others():
     # mu 0.25 lands in both of its runs, 0.5, 0.9 and 1.0 stop in all of theirs: pooled over
-    # mu >= 0.25 that is 2 of 8 (25 %), but the paper says the motion stops at every mu >= 0.25
+    # mu >= 0.25 that is 2 of 8 (25 %), which refutes nothing, but the paper says the motion
+    # stops at every mu >= 0.25
     mu = {0.05: runs(0.38, 0.02, True, n=2), 0.25: runs(0.39, 0.07, True, n=2, seed=1),
           0.5: runs(0.25, 0.06, False, n=2, seed=2), 0.9: runs(0.13, 0.045, False, n=2, seed=3),
           1.0: runs(0.12, 0.04, False, n=2, seed=4)}
