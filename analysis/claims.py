@@ -87,13 +87,14 @@ def floor_reached(mu):
     claim = "floor reached for mu <= 0.1, not for mu >= 0.25"
     sides = (("mu <= 0.1", True, {v: rs for v, rs in mu.items() if v <= 0.1 and rs}),
              ("mu >= 0.25", False, {v: rs for v, rs in mu.items() if v >= 0.25 and rs}))
-    if not any(side for _, _, side in sides):
+    groups = [rs for _, _, side in sides for rs in side.values()]
+    if not groups:
         return (claim, "missing mu values", "undecided")
     # a side with a cut run says nothing; one side alone can refute the claim, not confirm it
     decided = [(lands, side) for _, lands, side in sides
                if side and not any(cut_runs(rs) for rs in side.values())]
     if not decided:
-        return _undecided_by_cut(claim, [rs for _, _, side in sides for rs in side.values()])
+        return _undecided_by_cut(claim, groups)
     parts, refuted, confirmed = [], False, len(decided) == 2
     for lands, side in decided:
         for v, rs in sorted(side.items()):
@@ -101,7 +102,7 @@ def floor_reached(mu):
             parts.append(f"mu {v:g}: {f:.0%} of {len(rs)} on the floor")
             refuted |= f <= 0.2 if lands else f >= 0.8
             confirmed &= f >= 0.8 if lands else f <= 0.2
-    cut = sum(cut_runs(rs) for _, _, side in sides for rs in side.values())
+    cut = sum(cut_runs(rs) for rs in groups)
     if cut:
         parts.append(f"{cut} runs cut off (neither at rest nor on the floor)")
     parts += [f"no runs with {name}" for name, _, side in sides if not side]

@@ -191,14 +191,15 @@ def test_one_landing_mu_refutes_the_floor_claim_whatever_the_others():
     mu = {0.05: runs(0.38, 0.02, True, n=2), 0.25: runs(0.39, 0.07, True, n=2, seed=1),
           0.5: runs(0.25, 0.06, False, n=2, seed=2), 0.9: runs(0.13, 0.045, False, n=2, seed=3),
           1.0: runs(0.12, 0.04, False, n=2, seed=4)}
-    row = {r[0]: r for r in claims.check_all({"mu": mu})}["floor reached for mu <= 0.1, not for mu >= 0.25"]
+    floor_row = lambda: {r[0]: r for r in claims.check_all({"mu": mu})}["floor reached for mu <= 0.1, not for mu >= 0.25"]
+    row = floor_row()
     assert row[2] == "fails" and "mu 0.25: 100% of 2 on the floor" in row[1], row
     # with 0.25 stopping too, every mu is on its side: holds
     mu[0.25] = runs(0.39, 0.07, False, n=2, seed=1)
-    assert {r[0]: r[2] for r in claims.check_all({"mu": mu})}["floor reached for mu <= 0.1, not for mu >= 0.25"] == "holds"
+    assert floor_row()[2] == "holds"
     # one of two runs at 0.25 on the floor (50 %): that mu decides nothing
     mu[0.25] = runs(0.39, 0.07, True, n=1, seed=1) + runs(0.30, 0.07, False, n=1, seed=5)
-    assert {r[0]: r[2] for r in claims.check_all({"mu": mu})}["floor reached for mu <= 0.1, not for mu >= 0.25"] == "undecided"
+    assert floor_row()[2] == "undecided"
 
 
 def test_claims_undecided_when_seeds_cannot_tell():
