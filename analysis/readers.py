@@ -88,7 +88,12 @@ def read_trajectory(path):
         raise ValueError(f"{path}: rows have {data.shape[1]} columns, the header names {len(columns)}")
     if np.any(np.diff(data[:, 0]) <= 0):
         raise ValueError(f"{path}: time does not increase")
-    return Trajectory(path, _parse_meta(meta_lines[0]), columns, data)
+    meta = _parse_meta(meta_lines[0])
+    # a header written before in.release had mu_wall names no walls' friction:
+    # those decks gave the walls the grains' mu, as mu_wall's default still does
+    if "mu" in meta and "mu_wall" not in meta:
+        meta["mu_wall"] = meta["mu"]
+    return Trajectory(path, meta, columns, data)
 
 
 def read_summary(path):

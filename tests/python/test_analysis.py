@@ -224,6 +224,17 @@ def test_trajectory_reader_rejects_broken_files(tmp_path):
         readers.read_trajectory(write(tmp_path, "d.dat", head + "0 1\n0 2\n"))
 
 
+def test_trajectory_reader_gives_an_old_header_the_walls_default_friction(tmp_path):
+    # a header without mu_wall comes from decks that gave the walls the grains' mu;
+    # a header that names mu_wall keeps it
+    cols = " ".join(readers.TRAJECTORY_COLUMNS)
+    row = " ".join("0" for _ in readers.TRAJECTORY_COLUMNS)
+    for name, words, want in (("old", "mu 0.5", 0.5), ("new", "mu 0.5 mu_wall 0.9", 0.9)):
+        p = tmp_path / f"{name}.dat"
+        p.write_text(f"# lammps 20250204 commit abc scale tiny seed 1 {words}\n# {cols}\n{row}\n")
+        assert readers.read_trajectory(str(p)).meta["mu_wall"] == want
+
+
 def test_trajectory_reader_keeps_the_resumed_rows(tmp_path):
     # in.release -var resume: rows from the restart's time on are written again
     # after a "# resumed" line; the later ones replace the earlier ones
@@ -556,6 +567,18 @@ def test_trajectory_and_force_figures_fill_their_image(tmp_path):
     assert plot_forces.main(paths + ["-o", out]) == 0
     assert_fills(out)
 
+
+def test_force_figure_puts_the_seeds_of_one_mu_in_one_panel(tmp_path):
+    # two beds at mu 0.5 and one at mu 0.9: two panels, the first naming both seeds
+    from analysis import plot_forces
+    paths = [fake_run(tmp_path, mu, seed, 0.05)["trajectory"] for mu, seed in ((0.5, 1), (0.5, 2), (0.9, 1))]
+    _, axes = plot_forces.figure(paths)
+    # fake_run's header has no mu_wall: the reader gives the walls the grains' mu
+    assert [ax.get_title() for ax in axes] == ["mu 0.5 mu_wall 0.5", "mu 0.9 mu_wall 0.9"]
+    labels = [line.get_label() for line in axes[0].get_lines()]
+    assert [lab for lab in labels if lab.endswith("grains + walls")] == ["seed 1: grains + walls",
+                                                                        "seed 2: grains + walls"]
+    assert sum(lab.startswith("weight") for lab in labels) == 1
 
 # --- the scene that stands in for the paper-sized one --------------------------
 
