@@ -24,9 +24,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from analysis.readers import read_trajectory  # noqa: E402
+from analysis.readers import describe, read_trajectory  # noqa: E402
 
 G = 9.81
+PANEL_KEYS = ("mu", "mu_wall", "E")   # one panel per contact model; the seeds share it
 
 
 def smooth(y, n=5):
@@ -45,24 +46,18 @@ def bands(depth, force, width=0.025):
     return out
 
 
-def describe(meta, keys):
-    """'mu 0.9 mu_wall 0.9 E 1e+07' from a trajectory header's values for keys."""
-    return " ".join(f"{k} {meta[k]:g}" if isinstance(meta[k], float) else f"{k} {meta[k]}"
-                    for k in keys if k in meta)
-
-
 def figure(paths, mass=None):
     """The figure of the releases at paths: one panel per mu, mu_wall and E, one colour a seed.
 
     Prints each release's mean resistance in depth bands; returns the figure and its panels."""
     runs = [(path, read_trajectory(path)) for path in paths]
-    panels = list(dict.fromkeys(describe(tr.meta, ("mu", "mu_wall", "E")) for _, tr in runs))
+    panels = list(dict.fromkeys(describe(tr.meta, PANEL_KEYS) for _, tr in runs))
     fig, axes = plt.subplots(1, len(panels), figsize=(3.2 + 3.3 * len(panels), 4.5), sharey=True,
                              constrained_layout=True, squeeze=False)
     axes = axes[0]
     weighed = set()
     for path, tr in runs:
-        panel = describe(tr.meta, ("mu", "mu_wall", "E"))
+        panel = describe(tr.meta, PANEL_KEYS)
         ax = axes[panels.index(panel)]
         weight = (mass or float(tr.meta.get("M", "nan"))) * G
         depth = tr["penetration"]

@@ -17,7 +17,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from analysis.readers import read_trajectory  # noqa: E402
+from analysis.readers import describe, read_trajectory  # noqa: E402
 
 
 def main(argv=None):
@@ -40,7 +40,7 @@ def main(argv=None):
     axes[1].set_ylabel("horizontal displacement x (mm)")
     if len(args.trajectory) > 1:
         axes[1].legend(fontsize=7, loc="upper left")
-    prov = " ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in runs[0].meta.items())
+    prov = describe(runs[0].meta)
     fig.suptitle("\n".join(textwrap.wrap(prov, 150)), fontsize=6)
     out = args.output or args.trajectory[0].rsplit(".", 1)[0] + ".png"
     fig.savefig(out, dpi=120, metadata={"Description": prov})

@@ -96,6 +96,13 @@ def read_trajectory(path):
     return Trajectory(path, meta, columns, data)
 
 
+def describe(meta, keys=None):
+    """'mu 0.9 E 1e+07 ...': a trajectory header's values, those of keys (in their order,
+    the ones present) or all of them."""
+    keys = meta.keys() if keys is None else [k for k in keys if k in meta]
+    return " ".join(f"{k} {meta[k]:g}" if isinstance(meta[k], float) else f"{k} {meta[k]}" for k in keys)
+
+
 def read_summary(path):
     """A BED or RELEASE summary line -> dict of its key value pairs."""
     with open(path) as f:
