@@ -18,7 +18,10 @@ two or more finished seeds (the scenes differ in geometry, not in how much the
 seeds scatter: an assumption the pooled table shows). The choice is the cheapest
 scene that agrees; with no scatter measured (one seed everywhere), or a run that
 is neither at rest nor on the floor, it is undecided. Few seeds make the test
-weak: the bound it used is printed next to each difference.
+weak: the bound it used is printed next to each difference. A scene with one
+finished seed can differ but not agree (it is undecided where it lies within
+the bound): the bound is widest there, so "within it" says least, and the
+choice replaces the scene every sweep runs.
 """
 import argparse
 import glob
@@ -104,7 +107,7 @@ def compare(reference, candidates):
             row["verdict"] = "undecided"
         elif "differs" in verdicts:
             row["verdict"] = "differs"
-        elif "undecided" in verdicts:
+        elif "undecided" in verdicts or len(s["records"]) < 2:
             row["verdict"] = "undecided"
         else:
             row["verdict"] = "agrees"
@@ -151,8 +154,11 @@ def format_report(reference, candidates, rows, scatter, choice):
                 parts.append(f"{name} -")
             else:
                 parts.append(f"{name} {d * mm:+.1f} mm" + (f" (bound {b * mm:.1f})" if np.isfinite(b) else ""))
+        why = (f" ({row['cut']} runs cut)" if row["cut"] else
+               " (one seed: within the bound, not yet agreeing)" if row["verdict"] == "undecided" and row["seeds"] == 1
+               else "")
         out.append(f"  {row['label']}: {'; '.join(parts)}; cost {row['cost_s'] / reference['cost_s']:.2f}x: "
-                   f"{row['verdict']}" + (f" ({row['cut']} runs cut)" if row["cut"] else ""))
+                   f"{row['verdict']}{why}")
     out.append("")
     out.append("choice: " + (choice if choice else "undecided (a cheaper scene is undecided: more seeds "
                              "or runs to rest)"))

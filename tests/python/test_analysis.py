@@ -603,6 +603,24 @@ def test_scene_choice_takes_the_cheapest_scene_within_the_seed_scatter():
     assert scene_choice.compare(ref, [narrow])[2] == "paper"
 
 
+def test_scene_choice_takes_no_scene_on_one_seed_of_it():
+    # one seed of a cheaper scene, within the bound: undecided, not chosen; one seed far
+    # outside it: differs (a single run can refute agreement, not establish it)
+    ref = scene("paper", [0.134, 0.140, 0.128], [0.044, 0.047, 0.041], 16000)
+    half = scene("half depth", [0.136, 0.131, 0.141], [0.045, 0.042, 0.048], 5500)
+    narrow = scene("narrow", [0.136], [0.046], 9000)
+    rows, _, choice = scene_choice.compare(ref, [narrow, half])
+    assert {r["label"]: r["verdict"] for r in rows} == {"narrow": "undecided", "half depth": "agrees"}
+    assert choice == "half depth"                          # the cheaper one, with three seeds
+    half = scene("half depth", [0.170, 0.176, 0.165], [0.030, 0.033, 0.028], 5500)
+    rows, scatter, choice = scene_choice.compare(ref, [narrow, half])
+    assert choice is None                     # half differs; the next cheapest, narrow, is undecided
+    text = scene_choice.format_report(ref, [narrow, half], rows, scatter, choice)
+    assert "one seed: within the bound" in text
+    far = scene("narrow", [0.180], [0.046], 9000)
+    assert scene_choice.compare(ref, [far, half])[0][0]["verdict"] == "differs"
+
+
 def test_scene_choice_is_undecided_without_scatter_or_with_a_cut_run():
     # one seed each: no scatter measured, however close the values
     ref = scene("paper", [0.134], [0.044], 16000)
