@@ -103,12 +103,15 @@ def compare(reference, candidates):
                 verdicts.append("undecided")
             else:
                 verdicts.append("agrees" if abs(d) <= bound else "differs")
+        row["verdict"], row["reason"] = "undecided", None
         if cut[s["label"]] or cut[ref["label"]]:
-            row["verdict"] = "undecided"
+            row["reason"] = f"{row['cut']} runs cut" if row["cut"] else "the reference has runs cut"
         elif "differs" in verdicts:
             row["verdict"] = "differs"
-        elif "undecided" in verdicts or len(s["records"]) < 2:
-            row["verdict"] = "undecided"
+        elif "undecided" in verdicts:
+            row["reason"] = "no seed scatter measured"
+        elif len(s["records"]) < 2:
+            row["reason"] = "one seed: within the bound, not yet agreeing"
         else:
             row["verdict"] = "agrees"
         rows.append(row)
@@ -154,11 +157,8 @@ def format_report(reference, candidates, rows, scatter, choice):
                 parts.append(f"{name} -")
             else:
                 parts.append(f"{name} {d * mm:+.1f} mm" + (f" (bound {b * mm:.1f})" if np.isfinite(b) else ""))
-        why = (f" ({row['cut']} runs cut)" if row["cut"] else
-               " (one seed: within the bound, not yet agreeing)" if row["verdict"] == "undecided" and row["seeds"] == 1
-               else "")
         out.append(f"  {row['label']}: {'; '.join(parts)}; cost {row['cost_s'] / reference['cost_s']:.2f}x: "
-                   f"{row['verdict']}{why}")
+                   f"{row['verdict']}" + (f" ({row['reason']})" if row["reason"] else ""))
     out.append("")
     out.append("choice: " + (choice if choice else "undecided (a cheaper scene is undecided: more seeds "
                              "or runs to rest)"))

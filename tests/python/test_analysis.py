@@ -580,6 +580,7 @@ def test_force_figure_puts_the_seeds_of_one_mu_in_one_panel(tmp_path):
                                                                         "seed 2: grains + walls"]
     assert sum(lab.startswith("weight") for lab in labels) == 1
 
+
 # --- the scene that stands in for the paper-sized one --------------------------
 
 def scene(label, depths, xmaxs, cost_s, ended="rest"):
