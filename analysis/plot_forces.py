@@ -50,14 +50,13 @@ def figure(paths, mass=None):
     """The figure of the releases at paths: one panel per mu, mu_wall and E, one colour a seed.
 
     Prints each release's mean resistance in depth bands; returns the figure and its panels."""
-    runs = [(path, read_trajectory(path)) for path in paths]
-    panels = list(dict.fromkeys(describe(tr.meta, PANEL_KEYS) for _, tr in runs))
+    runs = [(path, tr, describe(tr.meta, PANEL_KEYS)) for path, tr in ((p, read_trajectory(p)) for p in paths)]
+    panels = list(dict.fromkeys(panel for _, _, panel in runs))
     fig, axes = plt.subplots(1, len(panels), figsize=(3.2 + 3.3 * len(panels), 4.5), sharey=True,
                              constrained_layout=True, squeeze=False)
     axes = axes[0]
     weighed = set()
-    for path, tr in runs:
-        panel = describe(tr.meta, PANEL_KEYS)
+    for path, tr, panel in runs:
         ax = axes[panels.index(panel)]
         weight = (mass or float(tr.meta.get("M", "nan"))) * G
         depth = tr["penetration"]

@@ -110,7 +110,7 @@ def compare(reference, candidates):
             row["verdict"] = "differs"
         elif "undecided" in verdicts:
             row["reason"] = "no seed scatter measured"
-        elif len(s["records"]) < 2:
+        elif row["seeds"] < 2:
             row["reason"] = "one seed: within the bound, not yet agreeing"
         else:
             row["verdict"] = "agrees"
