@@ -50,7 +50,8 @@ def figure(paths, mass=None):
     """The figure of the releases at paths: one panel per mu, mu_wall and E, one colour a seed.
 
     Prints each release's mean resistance in depth bands; returns the figure and its panels."""
-    runs = [(path, tr, describe(tr.meta, PANEL_KEYS)) for path, tr in ((p, read_trajectory(p)) for p in paths)]
+    trajectories = [read_trajectory(path) for path in paths]
+    runs = [(path, tr, describe(tr.meta, PANEL_KEYS)) for path, tr in zip(paths, trajectories)]
     panels = list(dict.fromkeys(panel for _, _, panel in runs))
     fig, axes = plt.subplots(1, len(panels), figsize=(3.2 + 3.3 * len(panels), 4.5), sharey=True,
                              constrained_layout=True, squeeze=False)
