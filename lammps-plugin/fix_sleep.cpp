@@ -37,6 +37,12 @@
      one with an awake atom is: without that, every state change would wake
      the neighbours (deep in a bed a contact carries many weights).
 
+   A sleeper none of whose neighbours (full list) is awake is quiet: the
+   pair style skips its row without visiting it (every pair in it is a
+   pair of sleepers). Quiet is kept from step to step, found again for
+   the atoms whose state or whose neighbour's state changed at this step,
+   and for all after a neighbor list build.
+
    The touch test runs over the full neighbor lists of the wakers or of
    the sleepers, whichever hold fewer neighbors in total (scan auto): the
    same pairs either way, so the same wakes; a plunge moves most of a bed
@@ -51,6 +57,13 @@
    own radius from rest (14 ms); f = 0.1; s = 0.1, whatever f: a grain
    falls asleep in balance only, not slow but out of balance (at the top of
    a bounce, sliding), while a sleeper bears load changes up to f.
+
+   The fix keeps a second group, ID_awake: the group's atoms that are
+   awake. An integrator and fix gravity given ID_awake leave sleepers out
+   of their loops, so that a sleeper costs them nothing and keeps velocity
+   and spin zero without being zeroed; while any other fix integrates or
+   pushes the group's atoms, sleepers' velocity, spin, force and torque
+   are zeroed at every step's end instead.
 
    Output: scalar, sleepers in the group; vector [1] sleepers, [2] falls
    asleep, [3] wakes by touch, [4] wakes by load, the last three since
@@ -85,8 +98,9 @@ enum { SCAN_AUTO, SCAN_WAKERS, SCAN_SLEEPERS };
 
 FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), speed(0.0), sleep_time(0.0), force_frac(0.1), steady_frac(0.1), speed_set(false),
-    time_set(false), scan(SCAN_AUTO), gmag(0.0), nsleep(1), slow(nullptr), loadref(nullptr),
-    changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), nmax_request(0),
+    time_set(false), scan(SCAN_AUTO), gmag(0.0), zero_sleepers(true), zero_reported(-1), nsleep(1), slow(nullptr), loadref(nullptr),
+    changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), nearchange(nullptr),
+    quiet(nullptr), quiet_step(-1), quiet_current(false), reverse_size(1), nmax_request(0),
     list(nullptr), nfell(0), nwoke_touch(0), nwoke_force(0), derived(false)
 {
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag || !atom->rmass_flag)
@@ -131,6 +145,8 @@ FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
 
   sleepgroup = group->find_or_create((std::string(id) + "_asleep").c_str());
   sleepbit = group->bitmask[sleepgroup];
+  awakegroup = group->find_or_create((std::string(id) + "_awake").c_str());
+  awakebit = group->bitmask[awakegroup];
 
   scalar_flag = 1;
   vector_flag = 1;
@@ -144,7 +160,7 @@ FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
   restart_peratom = 1;
   create_attribute = 1;
   comm_forward = 1;
-  comm_reverse = 1;
+  comm_reverse = 2;
   maxexchange = NPERATOM - 1;
 
   FixSleep::grow_arrays(atom->nmax);
@@ -154,7 +170,7 @@ FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
   // restart file written without this fix's state) stay asleep
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
-  for (int i = 0; i < atom->nlocal; i++) vector_atom[i] = (mask[i] & sleepbit) ? 1.0 : 0.0;
+  for (int i = 0; i < atom->nlocal; i++) set_asleep(i, mask[i] & sleepbit);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -171,6 +187,8 @@ FixSleep::~FixSleep()
   memory->destroy(request);
   memory->destroy(reref);
   memory->destroy(waker);
+  memory->destroy(nearchange);
+  memory->destroy(quiet);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -203,6 +221,15 @@ void FixSleep::init()
   gmag = sqrt(MathExtra::lensq3(g));
   if (gmag == 0.0)
     error->all(FLERR, "Fix sleep needs fix gravity: its force threshold is a fraction of a grain's weight");
+  // the fixes gravity on ID_awake give sleepers no weight: a grain woken by
+  // load gets it at once, for the next step's half kick
+  gawake[0] = gawake[1] = gawake[2] = 0.0;
+  for (auto &fix : modify->get_fix_by_style("^gravity")) {
+    int dim;
+    auto gvec = (double *) fix->extract("gvec", dim);
+    if (gvec && fix->igroup == awakegroup)
+      for (int k = 0; k < 3; k++) gawake[k] += gvec[k];
+  }
 
   // a rigid body's atoms move with their body, never on their own
   const int *mask = atom->mask;
@@ -217,16 +244,42 @@ void FixSleep::init()
                  group->names[igroup], fix->id);
   }
 
+  // a fix that integrates or pushes the group's atoms and is not on
+  // ID_awake reaches sleepers: their velocity and force are zeroed at every
+  // step's end (fix wall/cell skips sleepers itself)
+  // (a group still empty, a pour's, may share atoms with any fix)
+  zero_sleepers = false;
+  const bool empty = group->count(igroup) == 0;
+  for (auto &fix : modify->get_fix_list()) {
+    if (fix == this || fix->igroup == awakegroup || utils::strmatch(fix->style, "^wall/cell$")) continue;
+    if (!(fix->setmask() & (INITIAL_INTEGRATE | POST_FORCE | FINAL_INTEGRATE))) continue;
+    int shared = 0, anyshared = 0;
+    for (int i = 0; i < atom->nlocal; i++)
+      if ((mask[i] & groupbit) && (mask[i] & fix->groupbit)) shared = 1;
+    MPI_Allreduce(&shared, &anyshared, 1, MPI_INT, MPI_MAX, world);
+    if (anyshared || empty) {
+      if (!zero_sleepers && comm->me == 0 && zero_reported != 1)
+        utils::logmesg(lmp, "fix sleep: fix {} (group {}) reaches sleepers: their velocity, spin, force and torque "
+                       "are zeroed at every step's end (give it group {} to leave them out)\n",
+                       fix->id, group->names[fix->igroup], group->names[awakegroup]);
+      zero_sleepers = true;
+    }
+  }
+  if (!zero_sleepers && comm->me == 0 && zero_reported != 0)
+    utils::logmesg(lmp, "fix sleep: no fix but those on group {} integrates or pushes the sleepers\n",
+                   group->names[awakegroup]);
+  zero_reported = zero_sleepers ? 1 : 0;
+
   // a force added after this fix's setup would move a sleeper at the next
   // step (setup computes forces but runs no end_of_step): every fix adding
-  // forces to the group's atoms comes first
+  // forces to the group's atoms comes first, but those on ID_awake
   bool after = false;
   for (auto &fix : modify->get_fix_list()) {
     if (fix == this) {
       after = true;
       continue;
     }
-    if (!after || !(fix->setmask() & POST_FORCE)) continue;
+    if (!after || fix->igroup == awakegroup || !(fix->setmask() & POST_FORCE)) continue;
     int shared = 0, anyshared = 0;
     for (int i = 0; i < atom->nlocal; i++)
       if ((mask[i] & groupbit) && (mask[i] & fix->groupbit)) shared = 1;
@@ -300,16 +353,25 @@ void FixSleep::setup(int /*vflag*/)
     torque[i][0] = torque[i][1] = torque[i][2] = 0.0;
   }
   comm->forward_comm(this);
+  // a run's setup may have sorted and exchanged the atoms: quiet is found anew
+  quiet_step = -1;
+  quiet_current = false;
 }
 
 /* ---------------------------------------------------------------------- */
 
 void FixSleep::set_asleep(int i, bool asleep)
 {
+  int &mask = atom->mask[i];
   if (asleep)
-    atom->mask[i] |= sleepbit;
-  else
-    atom->mask[i] &= ~sleepbit;
+    mask = (mask | sleepbit) & ~awakebit;
+  else {
+    mask &= ~sleepbit;
+    if (mask & groupbit)
+      mask |= awakebit;
+    else
+      mask &= ~awakebit;
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -321,9 +383,14 @@ void FixSleep::grow_request()
     memory->destroy(request);
     memory->destroy(reref);
     memory->destroy(waker);
+    memory->destroy(nearchange);
+    memory->destroy(quiet);
     memory->create(request, nmax_request, "sleep:request");
     memory->create(reref, nmax_request, "sleep:reref");
     memory->create(waker, nmax_request, "sleep:waker");
+    memory->create(nearchange, nmax_request, "sleep:nearchange");
+    memory->create(quiet, nmax_request, "sleep:quiet");
+    quiet_step = -1;    // quiet lost: found anew for every atom
   }
 }
 
@@ -352,6 +419,56 @@ void FixSleep::request_touching_sleepers(int i)
   for (int jj = 0; jj < list->numneigh[i]; jj++) {
     const int j = jlist[jj] & NEIGHMASK;
     if ((mask[j] & sleepbit) && overlap(x, radius, i, j)) request[j] = 1.0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   atom i (owned) changed state at this step: nearchange[j] = 1 for every
+   neighbour j (owned or ghost), and request[j] = 1 for every sleeper it
+   overlaps (the contact's computed status changes: a new reference)
+------------------------------------------------------------------------- */
+
+void FixSleep::mark_near_change(int i)
+{
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const int *jlist = list->firstneigh[i];
+  for (int jj = 0; jj < list->numneigh[i]; jj++) {
+    const int j = jlist[jj] & NEIGHMASK;
+    nearchange[j] = 1.0;
+    if ((mask[j] & sleepbit) && overlap(x, radius, i, j)) request[j] = 1.0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   is owned atom i a sleeper with no awake neighbour (owned or ghost, in
+   the full list, which holds the pair style's half list: its cutoff is
+   the largest)
+------------------------------------------------------------------------- */
+
+int FixSleep::quiet_row(int i) const
+{
+  const int *mask = atom->mask;
+  if (!(mask[i] & sleepbit)) return 0;
+  const int *jlist = list->firstneigh[i];
+  for (int jj = 0; jj < list->numneigh[i]; jj++)
+    if (!(mask[jlist[jj] & NEIGHMASK] & sleepbit)) return 0;
+  return 1;
+}
+
+/* ----------------------------------------------------------------------
+   quiet for every owned atom (all), or for those whose state or whose
+   neighbour's changed at this step: the others' rows hold the same atoms
+   (no list build) in the same states
+------------------------------------------------------------------------- */
+
+void FixSleep::update_quiet(bool all)
+{
+  const bigint step = update->ntimestep;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    if (all || nearchange[i] > 0.0 || changed[i] == step) quiet[i] = quiet_row(i);
   }
 }
 
@@ -445,7 +562,8 @@ void FixSleep::pre_force(int /*vflag*/)
       for (int i = 0; i < nall; i++) request[i] = 0.0;
       for (int ii = 0; ii < inum; ii++)
         if (waker[ilist[ii]]) request_touching_sleepers(ilist[ii]);
-      comm->reverse_comm(this);
+      reverse_size = 1;
+      comm->reverse_comm(this, 1);
       for (int i = 0; i < nlocal; i++)
         if (request[i] > 0.0 && (mask[i] & sleepbit)) wake_by_touch(i);
     } else {
@@ -466,18 +584,31 @@ void FixSleep::pre_force(int /*vflag*/)
   for (const int i : candidates)
     if (touched_by_waker(i)) slow[i] = MIN(slow[i], static_cast<double>(nsleep) - 2.0);
 
-  // sleepers touching an atom that changed state for this step
+  // sleepers touching an atom that changed state for this step, and the
+  // atoms near one (their quiet may change)
   if (anyasleep) {
-    for (int i = 0; i < nall; i++) request[i] = 0.0;
+    for (int i = 0; i < nall; i++) request[i] = nearchange[i] = 0.0;
     for (int ii = 0; ii < inum; ii++) {
       const int i = ilist[ii];
-      if (changed[i] == step) request_touching_sleepers(i);
+      if (changed[i] == step) mark_near_change(i);
     }
-    comm->reverse_comm(this);
+    reverse_size = 2;
+    comm->reverse_comm(this, 2);
   }
   for (int i = 0; i < nlocal; i++) reref[i] = (anyasleep && request[i] > 0.0) || changed[i] == step;
 
   comm->forward_comm(this);
+
+  // the rows the pair style skips at this step, once the ghosts hold
+  // this step's states: all of them after a list build (atoms sorted,
+  // exchanged, new neighbours) or a step without them, else where a
+  // state changed
+  if (anyasleep) {
+    update_quiet(quiet_step != step - 1 || neighbor->ago == 0);
+    quiet_step = step;
+    quiet_current = true;
+  } else
+    quiet_step = -1;
 }
 
 /* ----------------------------------------------------------------------
@@ -505,6 +636,7 @@ void FixSleep::end_of_step()
     derive_defaults();
     if (!derived) return;
   }
+  quiet_current = false;    // states change from here on
   const int nlocal = atom->nlocal;
   const bigint next = update->ntimestep + 1;
   double **v = atom->v, **omega = atom->omega, **f = atom->f, **torque = atom->torque;
@@ -526,7 +658,12 @@ void FixSleep::end_of_step()
         MathExtra::sub3(f[i], loadref[i], dforce);
         MathExtra::sub3(torque[i], loadref[i] + 3, dtorque);
         if (load_exceeds(dforce, dtorque, force_frac * rmass[i] * gmag, radius[i])) {
-          // awake: keeps the half kick of this step's force (velocity Verlet from rest)
+          // awake: keeps the half kick of this step's force when integrated
+          // as a sleeper (zero_sleepers), else starts from rest with this
+          // step's force and the weight the fixes gravity on ID_awake left
+          // out, for the next step's half kick (velocity Verlet from rest)
+          if (!zero_sleepers)
+            for (int k = 0; k < 3; k++) f[i][k] += rmass[i] * gawake[k];
           set_asleep(i, false);
           asleep = false;
           slow[i] = 0.0;
@@ -544,9 +681,13 @@ void FixSleep::end_of_step()
         asleep = true;
         changed[i] = next;
         nfell++;
+        if (!zero_sleepers) {
+          v[i][0] = v[i][1] = v[i][2] = 0.0;
+          omega[i][0] = omega[i][1] = omega[i][2] = 0.0;
+        }
       }
     }
-    if (asleep) {
+    if (asleep && zero_sleepers) {
       v[i][0] = v[i][1] = v[i][2] = 0.0;
       omega[i][0] = omega[i][1] = omega[i][2] = 0.0;
       f[i][0] = f[i][1] = f[i][2] = 0.0;
@@ -562,6 +703,9 @@ void *FixSleep::extract(const char *name, int &dim)
 {
   dim = 0;
   if (strcmp(name, "sleepbit") == 0) return (void *) &sleepbit;
+  // per owned atom, 1: a row the pair style may skip; null when not
+  // current (setup, no sleepers, outside pre_force to end_of_step)
+  if (strcmp(name, "quiet") == 0) return quiet_current ? (void *) quiet : nullptr;
   return nullptr;
 }
 
@@ -590,7 +734,7 @@ double FixSleep::compute_vector(int n)
 double FixSleep::memory_usage()
 {
   return (double) atom->nmax * NPERATOM * sizeof(double) +
-      (double) nmax_request * (sizeof(double) + 2 * sizeof(int));
+      (double) nmax_request * (2 * sizeof(double) + 3 * sizeof(int));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -711,18 +855,27 @@ void FixSleep::unpack_forward_comm(int n, int first, double *buf)
 }
 
 /* ----------------------------------------------------------------------
-   reverse: requests on ghosts added into their owners
+   reverse: requests on ghosts added into their owners (and, with
+   reverse_size 2, the changes near them)
 ------------------------------------------------------------------------- */
 
 int FixSleep::pack_reverse_comm(int n, int first, double *buf)
 {
-  for (int k = 0; k < n; k++) buf[k] = request[first + k];
-  return n;
+  int m = 0;
+  for (int k = 0; k < n; k++) {
+    buf[m++] = request[first + k];
+    if (reverse_size == 2) buf[m++] = nearchange[first + k];
+  }
+  return m;
 }
 
 /* ---------------------------------------------------------------------- */
 
 void FixSleep::unpack_reverse_comm(int n, int *list_, double *buf)
 {
-  for (int k = 0; k < n; k++) request[list_[k]] += buf[k];
+  int m = 0;
+  for (int k = 0; k < n; k++) {
+    request[list_[k]] += buf[m++];
+    if (reverse_size == 2) nearchange[list_[k]] += buf[m++];
+  }
 }

@@ -51,6 +51,7 @@ class FixSleep : public Fix {
   void unpack_reverse_comm(int, int *, double *) override;
 
   int sleepbit;    // bit of the group of sleeping atoms in atom->mask
+  int awakebit;    // bit of the group of the group's awake atoms (ID_awake)
 
  private:
   double speed;          // slow below this speed (and surface speed of spin); a faster grain wakes
@@ -60,6 +61,9 @@ class FixSleep : public Fix {
   bool speed_set, time_set;
   int scan;              // side of the contacts the touch test runs over (SCAN_*)
   double gmag;           // |g| of the fix gravity (force per mass units)
+  double gawake[3];      // the acceleration of the fixes gravity on ID_awake only (they skip sleepers)
+  bool zero_sleepers;    // another fix integrates or pushes the group's atoms: sleepers' v, f zeroed each step
+  int zero_reported;     // zero_sleepers as last printed (-1: not yet)
   bigint nsleep;         // sleep_time in steps
 
   // per atom (owned; exchanged and in restart files)
@@ -70,11 +74,19 @@ class FixSleep : public Fix {
   double *request;       // wake (pre_force) or re-reference (then) requested by a neighbour
   int *reref;            // take a new reference at this step's end instead of testing
   int *waker;            // awake and faster than speed, or outside the group: wakes what it touches
+  double *nearchange;    // a neighbour (full list) changed state at this step
+  // per owned atom, across steps: 1 for a sleeper none of whose neighbours
+  // (full list) is awake, so the pair style skips its row; current for
+  // this step's forces from pre_force to end_of_step (quiet_step)
+  int *quiet;
+  bigint quiet_step;     // step of the last pre_force that updated quiet (-1: none valid)
+  bool quiet_current;    // quiet holds this step's states (pre_force to end_of_step)
+  int reverse_size;      // values per atom in the next reverse communication (1 or 2)
   std::vector<int> candidates;    // owned grains that may fall asleep at this step's end
   int nmax_request;
 
   class NeighList *list;
-  int sleepgroup;
+  int sleepgroup, awakegroup;
 
   bigint nfell, nwoke_touch, nwoke_force;    // this rank, this run
   double counts[4];
@@ -82,6 +94,9 @@ class FixSleep : public Fix {
   void set_asleep(int, bool);
   void grow_request();
   void request_touching_sleepers(int);
+  void mark_near_change(int);
+  void update_quiet(bool);
+  int quiet_row(int) const;
   bool touched_by_waker(int);
   void wake_by_touch(int);
   void derive_defaults();

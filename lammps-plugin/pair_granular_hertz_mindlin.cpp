@@ -88,7 +88,7 @@ static void kernel_plain(int, PairGranularHertzMindlin::Lanes &, double, bool);
 /* ---------------------------------------------------------------------- */
 
 PairGranularHertzMindlin::PairGranularHertzMindlin(LAMMPS *lmp) :
-    PairGranular(lmp), sleep_bit(0), contact(nullptr), ncontact(0), touched(nullptr), maxtouched(0), kernel(nullptr)
+    PairGranular(lmp), sleep_bit(0), fix_sleep(nullptr), contact(nullptr), ncontact(0), touched(nullptr), maxtouched(0), kernel(nullptr)
 {
 }
 
@@ -135,10 +135,12 @@ void PairGranularHertzMindlin::init_style()
 
   // the sleeping group of fix sleep (0: none)
   sleep_bit = 0;
+  fix_sleep = nullptr;
   const auto sleepers = modify->get_fix_by_style("^sleep$");
   if (!sleepers.empty()) {
     int dim;
-    sleep_bit = *static_cast<int *>(sleepers[0]->extract("sleepbit", dim));
+    fix_sleep = sleepers[0];
+    sleep_bit = *static_cast<int *>(fix_sleep->extract("sleepbit", dim));
   }
 
   const int n = atom->ntypes + 1;
@@ -207,6 +209,10 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
   const double *rigid = fix_rigid ? mass_rigid : nullptr;
   const int freeze = freeze_group_bit;
   const int sleepbit = sleep_bit;
+  // fix sleep's quiet rows: sleepers with no awake neighbour, every pair
+  // of their rows a pair of sleepers (null: none known at this step)
+  int dim;
+  const int *quiet = fix_sleep ? static_cast<int *>(fix_sleep->extract("quiet", dim)) : nullptr;
   const int nc = ncontact;
 
   const int inum = list->inum;
@@ -236,10 +242,10 @@ void PairGranularHertzMindlin::compute(int eflag, int vflag)
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    // no neighbours (most of a rigid body's atoms, their pairs excluded):
-    // nothing to do, and nothing to load
+    // no neighbours (most of a rigid body's atoms, their pairs excluded),
+    // or a quiet sleeper's: nothing to do, and nothing to load
     const int jnum = numneigh[i];
-    if (jnum == 0) continue;
+    if (jnum == 0 || (quiet && quiet[i])) continue;
     if (base + jnum > maxtouched) {
       flush();
       if (jnum > maxtouched) grow_lanes(jnum);

@@ -48,6 +48,7 @@ class PairGranularHertzMindlin : public PairGranular {
 
  private:
   int sleep_bit;    // atoms of fix sleep's sleeping group (0: no fix sleep)
+  class Fix *fix_sleep;    // fix sleep (null: none): its quiet rows are skipped
   // per type pair constants, read from the stock model of that pair
   HertzMindlinLaw::Constants *contact;    // (ntypes+1)^2, row major by itype
   int ncontact;        // its allocated ntypes+1

@@ -118,6 +118,12 @@ tiny_release_test(mpi2.deck_release_sleep_balances sleep_balance "deck release: 
   "LAUNCH=${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS};LOG_GREP=^balance 1.05 shift x 20 1.02 weight group 2 intruder 0.06 sleep_asleep 0.27;${MPI_TEST_ENV}"
   -var sleep yes -var sleep_time 1e-3 -var sleep_force 10 -var maxtime 0.01)
 set_tests_properties(mpi2.deck_release_sleep_balances PROPERTIES TIMEOUT 600 PROCESSORS 2)
+# with sleeping grains the release integrates and pulls group sleep_awake
+# only: no other fix reaches the sleepers, so fix sleep leaves them out of
+# the integrator's loop instead of zeroing them at every step
+tiny_release_test(deck.release_sleep_leaves_sleepers_out sleep_awake "deck release: ok"
+  "LOG_GREP=^fix sleep: no fix but those on group sleep_awake integrates or pushes the sleepers"
+  -var sleep yes -var sleep_time 1e-3 -var sleep_force 10 -var maxtime 0.01)
 # the probe counts the grains (600 in the tiny bed), not the intruder's shell
 # spheres: at 1e9 m/s every grain is slower
 tiny_release_test(deck.release_probe_counts_the_grains probe "deck release: ok"

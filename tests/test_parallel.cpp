@@ -145,10 +145,14 @@ TEST_F(Parallel, IntruderTrajectoryIsTheSameOnOneAndTwoRanks)
 // touch test runs over the wakers' or the sleepers' neighbor lists (scan):
 // the same pairs either way, so each pairing of scans gives the same run.
 // With newton on a contact with a ghost is computed on one of its ranks,
-// with it off (the decks') on both: both are run.
+// with it off (the decks') on both: both are run. As in the decks, the
+// integrator and gravity may act on the awake grains only (group
+// sleep_awake, the walls one fix wall/cell, the intruder's weight through
+// fix rigid's gravity keyword): sleepers are then out of their loops.
 struct ScanPair {
   const char *two_ranks, *one_rank;    // fix sleep's scan on 2 ranks, on 1 rank
   const char *newton;
+  bool awake_group;                    // integrator and gravity on sleep_awake
 };
 class ParallelSleep : public Parallel, public ::testing::WithParamInterface<ScanPair> {};
 
@@ -158,9 +162,27 @@ TEST_P(ParallelSleep, SleepingGrainsAreTheSameOnOneAndTwoRanks)
       std::vector<std::string>{std::string("newton ") + GetParam().newton} + cell(0.04, 0.02, 0.06);
   for (auto &l : deck)
     if (l == "pair_style granular") l = "pair_style granular/hertz/mindlin";
+  std::vector<std::string> layer = LAYER, shell = SHELL;
+  if (GetParam().awake_group) {
+    std::vector<std::string> d;
+    for (const auto &l : deck)
+      if (l.rfind("fix wx ", 0) == 0)
+        d.push_back("fix wx all wall/cell granular " + CONTACT + " xplane 0 0.04 yplane 0 0.02 zplane 0 NULL contacts");
+      else if (l.rfind("fix wy ", 0) == 0 || l.rfind("fix wz ", 0) == 0)
+        continue;
+      else if (l.rfind("fix gravity ", 0) == 0)
+        d.insert(d.end(), {"group sleep_awake empty", "fix gravity sleep_awake gravity 9.81 vector 0 0 -1"});
+      else
+        d.push_back(l);
+    deck = d;
+    layer.back() = "group sleep_awake union grains";
+    layer.push_back("fix integrate sleep_awake nve/sphere");
+    for (auto &l : shell)
+      if (l == "fix body intruder rigid single") l += " gravity gravity";
+  }
   auto with_scan = [&](const char *scan) {
     const std::string sleep = std::string("fix sleep grains sleep scan ") + scan;
-    return deck + LAYER + std::vector<std::string>{sleep, "run 15000"} + SHELL +
+    return deck + layer + std::vector<std::string>{sleep, "run 15000"} + shell +
            std::vector<std::string>{"thermo_style custom step c_intr[1] c_intr[5] f_sleep[1]", "thermo 500",
                                     "run 12000"};
   };
@@ -190,12 +212,15 @@ TEST_P(ParallelSleep, SleepingGrainsAreTheSameOnOneAndTwoRanks)
 
 // 2 ranks, 1 rank: the choice by work, and each fixed side against the other
 INSTANTIATE_TEST_SUITE_P(Scan, ParallelSleep,
-                         ::testing::Values(ScanPair{"auto", "auto", "on"}, ScanPair{"auto", "auto", "off"},
-                                           ScanPair{"sleepers", "wakers", "on"},
-                                           ScanPair{"wakers", "sleepers", "off"}),
+                         ::testing::Values(ScanPair{"auto", "auto", "on", false},
+                                           ScanPair{"auto", "auto", "off", false},
+                                           ScanPair{"sleepers", "wakers", "on", false},
+                                           ScanPair{"wakers", "sleepers", "off", false},
+                                           ScanPair{"auto", "auto", "on", true},
+                                           ScanPair{"sleepers", "wakers", "off", true}),
                          [](const ::testing::TestParamInfo<ScanPair> &p) {
                            return std::string(p.param.two_ranks) + "_" + p.param.one_rank + "_newton_" +
-                               p.param.newton;
+                               p.param.newton + (p.param.awake_group ? "_awake_group" : "");
                          });
 
 }    // namespace

@@ -5,12 +5,15 @@
 ------------------------------------------------------------------------- */
 
 // fix sleep: sleepers do not move, keep their pair history, wake when
-// touched or loaded, survive restart files; with no sleeper the run is the
-// run without the fix, bit for bit; bad keywords are refused.
+// touched or loaded, survive restart files, whether the integrator and
+// gravity act on every grain or on the awake ones (group sleep_awake); the
+// pair style skips only rows of sleepers among sleepers; with no sleeper
+// the run is the run without the fix, bit for bit; bad keywords are refused.
 
 #include "lammps_fixture.h"
 
 #include "fix.h"
+#include "group.h"
 #include "fix_neigh_history.h"
 #include "force.h"
 #include "neigh_list.h"
@@ -25,8 +28,10 @@ class SleepTest : public LammpsTest {
  protected:
   // 40 grains (radius 1.5-2 mm, density 14) rained into a 2 cm square column
   // with walls and a floor, settled for 0.35 s: a small pile with loaded
-  // contacts (tangential history non-zero)
-  void pile(const std::string &sleep_fix = "")
+  // contacts (tangential history non-zero). moving: the group of the
+  // integrator and gravity, all or sleep_awake (fix sleep's awake grains,
+  // all of them until the fix is defined)
+  void pile(const std::string &sleep_fix = "", const std::string &moving = "all")
   {
     cmds({"units si", "atom_style sphere", "boundary f f f", "atom_modify map array",
           "comm_modify vel yes", "newton off", "region box block 0 0.02 0 0.02 0 0.08 units box",
@@ -34,13 +39,15 @@ class SleepTest : public LammpsTest {
           "create_atoms 1 random 40 4711 fill overlap 0.004 units box",
           "variable d atom 0.003+0.001*(id%5)/4", "set type 1 diameter v_d", "set type 1 density 14",
           "neighbor 0.001 bin", "neigh_modify delay 0 every 1 check yes", "pair_style granular/hertz/mindlin",
-          "pair_coeff * * " + CONTACT,
+          "pair_coeff * * " + CONTACT, "group sleep_awake union all",
           "fix cell all wall/cell granular " + CONTACT + " xplane 0 0.02 yplane 0 0.02 zplane 0 NULL",
-          "fix integrate all nve/sphere", "fix gravity all gravity 9.81 vector 0 0 -1"});
+          "fix integrate " + moving + " nve/sphere", "fix gravity " + moving + " gravity 9.81 vector 0 0 -1"});
     if (!sleep_fix.empty()) lammps_commands_string(lmp, sleep_fix.c_str());
     cmds({"timestep 2e-6", "run 175000"});
   }
   double sleeping() { return evaluate("f_sleep[1]"); }
+  void expect_sleepers_still();
+  void expect_restart_keeps_state(const std::string &moving);
 
   // the history of every touching pair, by the pair's atom IDs (lower first)
   std::map<std::pair<int, int>, std::vector<double>> pair_history()
@@ -96,6 +103,24 @@ TEST_F(SleepTest, NoSleeperLeavesTheRunAsItWas)
 TEST_F(SleepTest, ASleeperNeverMoves)
 {
   pile("fix sleep all sleep");
+  expect_sleepers_still();
+}
+
+// The same with the integrator and gravity on the awake grains only: the
+// sleepers are out of their loops, and sleep_awake holds the others.
+TEST_F(SleepTest, ASleeperLeftOutOfTheIntegratorNeverMoves)
+{
+  pile("fix sleep all sleep", "sleep_awake");
+  expect_sleepers_still();
+  EXPECT_EQ(evaluate("count(sleep_awake)"), 40.0 - sleeping());
+  auto s = state();
+  const int awakebit = lmp->group->bitmask[lmp->group->find("sleep_awake")];
+  for (int i = 0; i < lmp->atom->nlocal; i++)
+    EXPECT_EQ((lmp->atom->mask[i] & awakebit) != 0, s[lmp->atom->tag[i] - 1] == 0.0) << "atom " << lmp->atom->tag[i];
+}
+
+void SleepTest::expect_sleepers_still()
+{
   cmd("run 25000");
   const double n = sleeping();
   EXPECT_GE(n, 20.0) << "most of a settled pile sleeps within 0.4 s";
@@ -232,6 +257,94 @@ TEST_F(SleepTest, ACoupleWakesASleeper)
   EXPECT_GE(evaluate("f_sleep[4]"), 1.0);
 }
 
+// The couple on a sleeper of the pile integrated on sleep_awake: the
+// torque fix, on sleep_awake too, reaches the sleeper all the same (it
+// ignores its group), so the fix leaves sleepers out of its zeroing; the
+// couple wakes it, and the woken grain is integrated again.
+TEST_F(SleepTest, ACoupleWakesASleeperLeftOutOfTheIntegrator)
+{
+  (*lmp->modify->fix_map)["torque/on/atom"] = &create_torque_on_atom;
+  pile("fix twist sleep_awake torque/on/atom\nfix sleep all sleep", "sleep_awake");
+  cmd("run 25000");
+  const int k = first_sleeper();
+  ASSERT_GE(k, 0);
+  const std::string id = std::to_string(k + 1);
+  const double wr = evaluate("mass[" + id + "]*9.81*radius[" + id + "]");
+  auto twist = dynamic_cast<FixTorqueOnAtom *>(lmp->modify->get_fix_by_id("twist"));
+  twist->target = k + 1;
+  twist->ty = 0.05 * wr;
+  cmd("run 10");
+  EXPECT_EQ(state()[k], 1.0) << "0.05 of its weight times its radius";
+  twist->ty = 0.5 * wr;
+  cmd("run 10");
+  EXPECT_EQ(state()[k], 0.0) << "0.5 of its weight times its radius";
+  EXPECT_GE(evaluate("f_sleep[4]"), 1.0);
+  EXPECT_NE(gather("omega", 3)[3 * k + 1], 0.0) << "the woken grain turns under the couple";
+}
+
+// At every step's forces, a row the pair style skips (fix sleep's quiet)
+// is a sleeper's whose every neighbour in the pair's list sleeps, so that
+// skipping it skips only pairs of sleepers: checked after the forces
+// (post_force, while the quiet rows are current; on group sleep_awake,
+// which it ignores, so that fix sleep needs it neither first nor zeroing).
+class FixCheckQuiet : public LAMMPS_NS::Fix {
+ public:
+  FixCheckQuiet(LAMMPS_NS::LAMMPS *l, int narg, char **arg) : Fix(l, narg, arg) {}
+  int setmask() override { return LAMMPS_NS::FixConst::POST_FORCE; }
+  void post_force(int) override
+  {
+    auto sleep = modify->get_fix_by_id("sleep");
+    int dim;
+    const int *quiet = static_cast<int *>(sleep->extract("quiet", dim));
+    if (!quiet) return;
+    steps++;
+    const int sleepbit = *static_cast<int *>(sleep->extract("sleepbit", dim));
+    const int *mask = atom->mask;
+    auto list = force->pair->list;
+    for (int ii = 0; ii < list->inum; ii++) {
+      const int i = list->ilist[ii];
+      int awake_neighbours = 0;
+      for (int jj = 0; jj < list->numneigh[i]; jj++)
+        awake_neighbours += !(mask[list->firstneigh[i][jj] & NEIGHMASK] & sleepbit);
+      if (quiet[i]) {
+        rows++;
+        if (!(mask[i] & sleepbit) || awake_neighbours) wrong++;
+      } else if ((mask[i] & sleepbit) && !awake_neighbours && list->numneigh[i])
+        missed++;
+    }
+  }
+  long steps = 0, rows = 0, wrong = 0, missed = 0;
+};
+
+LAMMPS_NS::Fix *create_check_quiet(LAMMPS_NS::LAMMPS *l, int narg, char **arg)
+{
+  return new FixCheckQuiet(l, narg, arg);
+}
+
+// The settled pile, then a grain dropped onto it: grains wake and fall
+// asleep again, the lists are rebuilt, and at every step the quiet rows
+// hold only sleepers among sleepers. Rows of sleepers among sleepers that
+// are not quiet cost time, not correctness; few are expected (a sleeper's
+// full list holds every atom within the largest cutoff, its half list only
+// those within the pair's own): at most a tenth of the quiet ones.
+TEST_F(SleepTest, QuietRowsHoldOnlySleepers)
+{
+  (*lmp->modify->fix_map)["check/quiet"] = &create_check_quiet;
+  pile("fix sleep all sleep", "sleep_awake");
+  cmd("run 25000");
+  ASSERT_GE(sleeping(), 20.0);
+  const double top = evaluate("bound(all,zmax)");
+  cmds({"create_atoms 1 single 0.01 0.01 " + num(top + 0.006) + " units box", "set atom 41 diameter 0.004",
+        "set atom 41 density 14", "group dropped id 41", "group sleep_awake union dropped",
+        "velocity dropped set 0 0 -0.5", "fix check sleep_awake check/quiet", "run 5000"});
+  auto check = dynamic_cast<FixCheckQuiet *>(lmp->modify->get_fix_by_id("check"));
+  EXPECT_EQ(check->steps, 5000);
+  EXPECT_GT(check->rows, 5000) << "sleepers among sleepers are skipped";
+  EXPECT_EQ(check->wrong, 0) << "a skipped row with an awake atom";
+  EXPECT_LE(check->missed, check->rows / 10);
+  EXPECT_GT(evaluate("f_sleep[3]"), 0.0) << "the dropped grain woke the grains it hit";
+}
+
 // A grain thrown up at 4 mm/s stays slower than 1 cm/s for 1.4 ms, over the
 // top of its flight until it falls back at 1 cm/s ((0.004 + 0.01) / g),
 // longer than time 1 ms: counted steady while its net force (its weight) is
@@ -302,7 +415,17 @@ TEST_F(SleepTest, AGrainTouchingAWakerStaysAwake)
 // the same atoms sleep and the pile goes on as it would have, bit for bit.
 TEST_F(SleepTest, RestartKeepsTheSleepState)
 {
-  pile("fix sleep all sleep");
+  expect_restart_keeps_state("all");
+}
+
+TEST_F(SleepTest, RestartKeepsTheSleepStateLeftOutOfTheIntegrator)
+{
+  expect_restart_keeps_state("sleep_awake");
+}
+
+void SleepTest::expect_restart_keeps_state(const std::string &moving)
+{
+  pile("fix sleep all sleep", moving);
   cmd("run 25000");
   const std::string file = scratch() + "sleep.restart";
   cmd("write_restart " + file);
@@ -314,8 +437,8 @@ TEST_F(SleepTest, RestartKeepsTheSleepState)
   cmds({"read_restart " + file, "neighbor 0.001 bin", "neigh_modify delay 0 every 1 check yes",
         "comm_modify vel yes", "pair_style granular/hertz/mindlin", "pair_coeff * * " + CONTACT,
         "fix cell all wall/cell granular " + CONTACT + " xplane 0 0.02 yplane 0 0.02 zplane 0 NULL",
-        "fix integrate all nve/sphere", "fix gravity all gravity 9.81 vector 0 0 -1", "fix sleep all sleep",
-        "timestep 2e-6", "run 2000"});
+        "fix integrate " + moving + " nve/sphere", "fix gravity " + moving + " gravity 9.81 vector 0 0 -1",
+        "fix sleep all sleep", "timestep 2e-6", "run 2000"});
   expect_bitwise_equal({s_run, x_run, v_run}, {state(), gather("x", 3), gather("v", 3)}, "2000 steps on",
                        {"state", "x", "v"});
 }
