@@ -13,9 +13,10 @@
    its spin, |omega| r, below v) and steady (net force below s of its
    weight, net torque below s of its weight times its radius) for t, and
    that no waker (see below) touches, falls asleep: it
-   joins the group ID_asleep, its velocity, angular velocity, force and
-   torque are zeroed at every step's end, so the integrator leaves it
-   where it is (x + dt*0 is x), pair
+   joins the group ID_asleep and leaves ID_awake, its velocity and angular
+   velocity are zeroed (and its force and torque too, at every step's end,
+   while a fix not on ID_awake integrates or pushes it, so that the
+   integrator leaves it where it is: x + dt*0 is x), pair
    granular/hertz/mindlin skips every pair of two sleepers (their history
    stays as it was) and fix wall/cell skips its wall contacts. Nothing is
    taken out of the neighbor lists, so they stay right whatever changes.
@@ -407,10 +408,13 @@ static inline bool overlap(double **x, const double *radius, int i, int j)
 }
 
 /* ----------------------------------------------------------------------
-   request[j] = 1 for every sleeper j (owned or ghost) that atom i overlaps
+   request[j] = 1 for every sleeper j (owned or ghost) that atom i
+   overlaps; with near, near[j] = 1 for every neighbour j too (atom i
+   changed state at this step: the sleepers it touches take a new
+   reference, its neighbours' quiet rows may change)
 ------------------------------------------------------------------------- */
 
-void FixSleep::request_touching_sleepers(int i)
+void FixSleep::request_touching_sleepers(int i, double *near)
 {
   double **x = atom->x;
   const double *radius = atom->radius;
@@ -418,25 +422,7 @@ void FixSleep::request_touching_sleepers(int i)
   const int *jlist = list->firstneigh[i];
   for (int jj = 0; jj < list->numneigh[i]; jj++) {
     const int j = jlist[jj] & NEIGHMASK;
-    if ((mask[j] & sleepbit) && overlap(x, radius, i, j)) request[j] = 1.0;
-  }
-}
-
-/* ----------------------------------------------------------------------
-   atom i (owned) changed state at this step: nearchange[j] = 1 for every
-   neighbour j (owned or ghost), and request[j] = 1 for every sleeper it
-   overlaps (the contact's computed status changes: a new reference)
-------------------------------------------------------------------------- */
-
-void FixSleep::mark_near_change(int i)
-{
-  double **x = atom->x;
-  const double *radius = atom->radius;
-  const int *mask = atom->mask;
-  const int *jlist = list->firstneigh[i];
-  for (int jj = 0; jj < list->numneigh[i]; jj++) {
-    const int j = jlist[jj] & NEIGHMASK;
-    nearchange[j] = 1.0;
+    if (near) near[j] = 1.0;
     if ((mask[j] & sleepbit) && overlap(x, radius, i, j)) request[j] = 1.0;
   }
 }
@@ -590,7 +576,7 @@ void FixSleep::pre_force(int /*vflag*/)
     for (int i = 0; i < nall; i++) request[i] = nearchange[i] = 0.0;
     for (int ii = 0; ii < inum; ii++) {
       const int i = ilist[ii];
-      if (changed[i] == step) mark_near_change(i);
+      if (changed[i] == step) request_touching_sleepers(i, nearchange);
     }
     reverse_size = 2;
     comm->reverse_comm(this, 2);

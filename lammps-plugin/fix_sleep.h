@@ -93,8 +93,7 @@ class FixSleep : public Fix {
 
   void set_asleep(int, bool);
   void grow_request();
-  void request_touching_sleepers(int);
-  void mark_near_change(int);
+  void request_touching_sleepers(int, double *near = nullptr);
   void update_quiet(bool);
   int quiet_row(int) const;
   bool touched_by_waker(int);

@@ -48,6 +48,7 @@ class SleepTest : public LammpsTest {
   double sleeping() { return evaluate("f_sleep[1]"); }
   void expect_sleepers_still();
   void expect_restart_keeps_state(const std::string &moving);
+  void expect_couple_wakes(const std::string &moving);
 
   // the history of every touching pair, by the pair's atom IDs (lower first)
   std::map<std::pair<int, int>, std::vector<double>> pair_history()
@@ -238,33 +239,22 @@ LAMMPS_NS::Fix *create_torque_on_atom(LAMMPS_NS::LAMMPS *l, int narg, char **arg
 // (here 0.1): 0.05 leave it asleep, 0.5 wake it.
 TEST_F(SleepTest, ACoupleWakesASleeper)
 {
-  (*lmp->modify->fix_map)["torque/on/atom"] = &create_torque_on_atom;
   // the torque added before fix sleep, as it requires
-  pile("fix twist all torque/on/atom\nfix sleep all sleep");
-  cmd("run 25000");
-  const int k = first_sleeper();
-  ASSERT_GE(k, 0);
-  const std::string id = std::to_string(k + 1);
-  const double wr = evaluate("mass[" + id + "]*9.81*radius[" + id + "]");
-  auto twist = dynamic_cast<FixTorqueOnAtom *>(lmp->modify->get_fix_by_id("twist"));
-  twist->target = k + 1;
-  twist->ty = 0.05 * wr;
-  cmd("run 10");
-  EXPECT_EQ(state()[k], 1.0) << "0.05 of its weight times its radius";
-  twist->ty = 0.5 * wr;
-  cmd("run 10");
-  EXPECT_EQ(state()[k], 0.0) << "0.5 of its weight times its radius";
-  EXPECT_GE(evaluate("f_sleep[4]"), 1.0);
+  expect_couple_wakes("all");
 }
 
-// The couple on a sleeper of the pile integrated on sleep_awake: the
-// torque fix, on sleep_awake too, reaches the sleeper all the same (it
-// ignores its group), so the fix leaves sleepers out of its zeroing; the
-// couple wakes it, and the woken grain is integrated again.
+// The same on the pile integrated on sleep_awake: the torque fix, on
+// sleep_awake too, reaches the sleeper all the same (it ignores its group),
+// so the fix leaves sleepers out of its zeroing; the couple wakes it.
 TEST_F(SleepTest, ACoupleWakesASleeperLeftOutOfTheIntegrator)
 {
+  expect_couple_wakes("sleep_awake");
+}
+
+void SleepTest::expect_couple_wakes(const std::string &moving)
+{
   (*lmp->modify->fix_map)["torque/on/atom"] = &create_torque_on_atom;
-  pile("fix twist sleep_awake torque/on/atom\nfix sleep all sleep", "sleep_awake");
+  pile("fix twist " + moving + " torque/on/atom\nfix sleep all sleep", moving);
   cmd("run 25000");
   const int k = first_sleeper();
   ASSERT_GE(k, 0);
