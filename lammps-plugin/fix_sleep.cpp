@@ -95,6 +95,7 @@ using namespace FixConst;
 // per-atom values in exchange and restart buffers: asleep, slow, loadref[6], changed
 static constexpr int NPERATOM = 9;
 static constexpr double BIG = 1.0e30;
+static constexpr double SPHERE_INERTIA = 0.4;    // I / (m r^2), fix nve/sphere's for solid spheres
 enum { SCAN_AUTO, SCAN_WAKERS, SCAN_SLEEPERS };
 
 FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
@@ -629,11 +630,19 @@ void FixSleep::end_of_step()
   double *radius = atom->radius, *rmass = atom->rmass;
   int *mask = atom->mask;
   const double speed2 = speed * speed;
+  // fix nve/sphere's half step, for a grain woken by load outside the integrator
+  const double dtf = 0.5 * update->dt * force->ftm2v;
+  const double dtfrotate = dtf / SPHERE_INERTIA;
 
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     bool asleep = mask[i] & sleepbit;
     if (asleep) {
+      // left out by the fixes gravity on ID_awake, the sleeper's weight is
+      // added here, as they would add it: the load and its reference are
+      // the same numbers whether or not gravity reaches sleepers
+      if (!zero_sleepers)
+        for (int k = 0; k < 3; k++) f[i][k] += rmass[i] * gawake[k];
       if (reref[i]) {
         for (int k = 0; k < 3; k++) {
           loadref[i][k] = f[i][k];
@@ -644,12 +653,18 @@ void FixSleep::end_of_step()
         MathExtra::sub3(f[i], loadref[i], dforce);
         MathExtra::sub3(torque[i], loadref[i] + 3, dtorque);
         if (load_exceeds(dforce, dtorque, force_frac * rmass[i] * gmag, radius[i])) {
-          // awake: keeps the half kick of this step's force when integrated
-          // as a sleeper (zero_sleepers), else starts from rest with this
-          // step's force and the weight the fixes gravity on ID_awake left
-          // out, for the next step's half kick (velocity Verlet from rest)
-          if (!zero_sleepers)
-            for (int k = 0; k < 3; k++) f[i][k] += rmass[i] * gawake[k];
+          // awake: keeps the half kick of this step's force (velocity
+          // Verlet from rest). Left out of the integrator, it gets here the
+          // half kick fix nve/sphere would have given it (solid spheres):
+          // the same run, to the bit, as with the sleepers integrated
+          if (!zero_sleepers) {
+            const double dtfm = dtf / rmass[i];
+            const double dtirotate = dtfrotate / (radius[i] * radius[i] * rmass[i]);
+            for (int k = 0; k < 3; k++) {
+              v[i][k] += dtfm * f[i][k];
+              omega[i][k] += dtirotate * torque[i][k];
+            }
+          }
           set_asleep(i, false);
           asleep = false;
           slow[i] = 0.0;
