@@ -113,9 +113,9 @@ endfunction()
 tiny_release_test(deck.release_ends_on_the_floor floor "RELEASE time 0.0010 s .* on_floor 1 "
   "MIN_ROWS=2" -var floor_gap 0.02 -var maxtime 0.01)
 # with sleeping grains the release balances its 2 ranks by default, a
-# sleeper weighing balance_sleeper (0.27) of an awake grain
+# sleeper weighing balance_sleeper (0.12) of an awake grain
 tiny_release_test(mpi2.deck_release_sleep_balances sleep_balance "deck release: ok"
-  "LAUNCH=${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS};LOG_GREP=^balance 1.05 shift x 20 1.02 weight group 2 intruder 0.06 sleep_asleep 0.27;${MPI_TEST_ENV}"
+  "LAUNCH=${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS};LOG_GREP=^balance 1.05 shift x 20 1.02 weight group 2 intruder 0.06 sleep_asleep 0.12;${MPI_TEST_ENV}"
   -var sleep yes -var sleep_time 1e-3 -var sleep_force 10 -var maxtime 0.01)
 set_tests_properties(mpi2.deck_release_sleep_balances PROPERTIES TIMEOUT 600 PROCESSORS 2)
 # with sleeping grains the release integrates and pulls group sleep_awake
