@@ -767,6 +767,8 @@ void FixSleep::set_arrays(int i)
   slow[i] = 0.0;
   for (int k = 0; k < 6; k++) loadref[i][k] = 0.0;
   changed[i] = -1.0;
+  // a grain of the group joins ID_awake, so that an integrator on it moves the grain
+  set_asleep(i, atom->mask[i] & sleepbit);
   vector_atom[i] = (atom->mask[i] & sleepbit) ? 1.0 : 0.0;
 }
 

@@ -91,6 +91,14 @@ add_test(NAME deck.pour_tiny
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
           ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/tiny pour -var scale tiny -var seed 1)
 set_tests_properties(deck.pour_tiny PROPERTIES FIXTURES_SETUP tiny_bed TIMEOUT 600)
+# with sleeping grains the pour integrates and pulls group sleep_awake: each
+# new grain joins it (else it would hang where it is inserted and the bed
+# would never settle), and the bed settles and is written
+add_test(NAME deck.pour_tiny_sleep
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deck_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
+          ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/tiny_sleep pour -var scale tiny -var seed 1
+          -var sleep yes -var sleep_time 1e-3 -var sleep_force 10)
+set_tests_properties(deck.pour_tiny_sleep PROPERTIES TIMEOUT 600)
 # a bed relaxed to another mu (in.release -var relax_only yes) is written
 # with its packing and coordination, as a poured one
 add_test(NAME deck.relax_only_writes_the_bed
