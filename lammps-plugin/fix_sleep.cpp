@@ -170,9 +170,7 @@ FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
   atom->add_callback(Atom::RESTART);
   // atoms already asleep in a group of this name (a data file or a
   // restart file written without this fix's state) stay asleep
-  const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++) set_arrays(i);
-  for (int i = 0; i < atom->nlocal; i++) set_asleep(i, mask[i] & sleepbit);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -234,14 +232,9 @@ void FixSleep::init()
   }
 
   // a rigid body's atoms move with their body, never on their own
-  const int *mask = atom->mask;
   for (auto &fix : modify->get_fix_list()) {
     if (!fix->rigid_flag) continue;
-    int bad = 0, anybad = 0;
-    for (int i = 0; i < atom->nlocal; i++)
-      if ((mask[i] & groupbit) && (mask[i] & fix->groupbit)) bad = 1;
-    MPI_Allreduce(&bad, &anybad, 1, MPI_INT, MPI_MAX, world);
-    if (anybad)
+    if (shares_atoms(fix))
       error->all(FLERR, "Fix sleep group {} shares atoms with rigid fix {}: give fix sleep the free grains only",
                  group->names[igroup], fix->id);
   }
@@ -255,11 +248,7 @@ void FixSleep::init()
   for (auto &fix : modify->get_fix_list()) {
     if (fix == this || fix->igroup == awakegroup || utils::strmatch(fix->style, "^wall/cell$")) continue;
     if (!(fix->setmask() & (INITIAL_INTEGRATE | POST_FORCE | FINAL_INTEGRATE))) continue;
-    int shared = 0, anyshared = 0;
-    for (int i = 0; i < atom->nlocal; i++)
-      if ((mask[i] & groupbit) && (mask[i] & fix->groupbit)) shared = 1;
-    MPI_Allreduce(&shared, &anyshared, 1, MPI_INT, MPI_MAX, world);
-    if (anyshared || empty) {
+    if (empty || shares_atoms(fix)) {
       if (!zero_sleepers && comm->me == 0 && zero_reported != 1)
         utils::logmesg(lmp, "fix sleep: fix {} (group {}) reaches sleepers: their velocity, spin, force and torque "
                        "are zeroed at every step's end (give it group {} to leave them out)\n",
@@ -282,11 +271,7 @@ void FixSleep::init()
       continue;
     }
     if (!after || fix->igroup == awakegroup || !(fix->setmask() & POST_FORCE)) continue;
-    int shared = 0, anyshared = 0;
-    for (int i = 0; i < atom->nlocal; i++)
-      if ((mask[i] & groupbit) && (mask[i] & fix->groupbit)) shared = 1;
-    MPI_Allreduce(&shared, &anyshared, 1, MPI_INT, MPI_MAX, world);
-    if (anyshared)
+    if (shares_atoms(fix))
       error->all(FLERR, "Fix sleep {} must be defined after fix {} (style {}), which adds forces to its atoms",
                  id, fix->id, fix->style);
   }
@@ -296,6 +281,20 @@ void FixSleep::init()
   // (compute contact/atom's), a derivation it cannot build
   neighbor->add_request(this, NeighConst::REQ_FULL);
   derive_defaults();
+}
+
+/* ----------------------------------------------------------------------
+   does fix f's group hold an atom of this fix's group (on any rank)
+------------------------------------------------------------------------- */
+
+bool FixSleep::shares_atoms(Fix *f) const
+{
+  const int *mask = atom->mask;
+  int shared = 0, anyshared = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((mask[i] & groupbit) && (mask[i] & f->groupbit)) shared = 1;
+  MPI_Allreduce(&shared, &anyshared, 1, MPI_INT, MPI_MAX, world);
+  return anyshared;
 }
 
 /* ---------------------------------------------------------------------- */

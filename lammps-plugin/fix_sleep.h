@@ -96,6 +96,7 @@ class FixSleep : public Fix {
   void request_touching_sleepers(int, double *near = nullptr);
   void update_quiet(bool);
   int quiet_row(int) const;
+  bool shares_atoms(class Fix *) const;
   bool touched_by_waker(int);
   void wake_by_touch(int);
   void derive_defaults();
