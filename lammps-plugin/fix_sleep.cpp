@@ -102,7 +102,8 @@ FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), speed(0.0), sleep_time(0.0), force_frac(0.1), steady_frac(0.1), speed_set(false),
     time_set(false), scan(SCAN_AUTO), gmag(0.0), zero_sleepers(true), zero_reported(-1), nsleep(1), slow(nullptr), loadref(nullptr),
     changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), nearchange(nullptr),
-    quiet(nullptr), quiet_step(-1), quiet_current(false), reverse_size(1), nmax_request(0),
+    quiet(nullptr), visiting(nullptr), quiet_step(-1), quiet_current(false), reverse_size(1), lists_step(-1),
+    asleep_count(0.0), asleep_neighs(0.0), nmax_request(0),
     list(nullptr), nfell(0), nwoke_touch(0), nwoke_force(0), derived(false)
 {
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag || !atom->rmass_flag)
@@ -189,6 +190,7 @@ FixSleep::~FixSleep()
   memory->destroy(waker);
   memory->destroy(nearchange);
   memory->destroy(quiet);
+  memory->destroy(visiting);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -354,8 +356,10 @@ void FixSleep::setup(int /*vflag*/)
     torque[i][0] = torque[i][1] = torque[i][2] = 0.0;
   }
   comm->forward_comm(this);
-  // a run's setup may have sorted and exchanged the atoms: quiet is found anew
+  // a run's setup may have sorted and exchanged the atoms: quiet and the
+  // lists are found anew
   quiet_step = -1;
+  lists_step = -1;
   quiet_current = false;
 }
 
@@ -373,6 +377,7 @@ void FixSleep::set_asleep(int i, bool asleep)
     else
       mask &= ~awakebit;
   }
+  vector_atom[i] = asleep ? 1.0 : 0.0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -386,12 +391,15 @@ void FixSleep::grow_request()
     memory->destroy(waker);
     memory->destroy(nearchange);
     memory->destroy(quiet);
+    memory->destroy(visiting);
     memory->create(request, nmax_request, "sleep:request");
     memory->create(reref, nmax_request, "sleep:reref");
     memory->create(waker, nmax_request, "sleep:waker");
     memory->create(nearchange, nmax_request, "sleep:nearchange");
     memory->create(quiet, nmax_request, "sleep:quiet");
-    quiet_step = -1;    // quiet lost: found anew for every atom
+    memory->create(visiting, nmax_request, "sleep:visiting");
+    quiet_step = -1;    // quiet and the lists lost: found anew for every atom
+    lists_step = -1;
   }
 }
 
@@ -422,8 +430,80 @@ void FixSleep::request_touching_sleepers(int i, double *near)
   const int *jlist = list->firstneigh[i];
   for (int jj = 0; jj < list->numneigh[i]; jj++) {
     const int j = jlist[jj] & NEIGHMASK;
+    const bool touching = (mask[j] & sleepbit) && overlap(x, radius, i, j);
+    if (!near && !touching) continue;
+    mark(j);
     if (near) near[j] = 1.0;
-    if ((mask[j] & sleepbit) && overlap(x, radius, i, j)) request[j] = 1.0;
+    if (touching) request[j] = 1.0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   atom j (owned or ghost) is about to get a request or a change near it:
+   listed once, so that both are zeroed again after this step's use (the
+   arrays stay zero between steps without a pass over every atom)
+------------------------------------------------------------------------- */
+
+void FixSleep::mark(int j)
+{
+  if (request[j] == 0.0 && nearchange[j] == 0.0) marked.push_back(j);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSleep::clear_marks()
+{
+  for (const int j : marked) request[j] = nearchange[j] = 0.0;
+  marked.clear();
+}
+
+/* ----------------------------------------------------------------------
+   owned atom i of the group is visited at this step's end
+------------------------------------------------------------------------- */
+
+void FixSleep::visit(int i)
+{
+  if (visiting[i] || !(atom->mask[i] & groupbit)) return;
+  visiting[i] = 1;
+  visits.push_back(i);
+}
+
+/* ----------------------------------------------------------------------
+   the lists from every owned atom (after a neighbor list build, which may
+   have sorted and exchanged the atoms, or a step without them): the
+   atoms outside the group, every atom of the group to visit, the
+   sleepers' count and neighbours, the atoms whose state changed for this
+   step; the per-step arrays zeroed
+------------------------------------------------------------------------- */
+
+void FixSleep::rebuild_lists()
+{
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int *mask = atom->mask;
+  const int *numneigh = list->numneigh;
+  const bigint step = update->ntimestep;
+  for (int i = 0; i < nall; i++) {
+    request[i] = nearchange[i] = 0.0;
+    reref[i] = waker[i] = visiting[i] = 0;
+  }
+  marked.clear();
+  reref_list.clear();
+  visits.clear();
+  outside.clear();
+  changed_now.clear();
+  changed_next.clear();
+  asleep_count = asleep_neighs = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    if (mask[i] & sleepbit) {
+      asleep_count += 1.0;
+      asleep_neighs += numneigh[i];
+    }
+    if (mask[i] & groupbit)
+      visit(i);
+    else
+      outside.push_back(i);
+    if (changed[i] == step) changed_now.push_back(i);
   }
 }
 
@@ -446,15 +526,23 @@ int FixSleep::quiet_row(int i) const
 /* ----------------------------------------------------------------------
    quiet for every owned atom (all), or for those whose state or whose
    neighbour's changed at this step: the others' rows hold the same atoms
-   (no list build) in the same states
+   (no list build) in the same states. An atom of the group whose row is
+   not quiet is visited at this step's end.
 ------------------------------------------------------------------------- */
 
 void FixSleep::update_quiet(bool all)
 {
-  const bigint step = update->ntimestep;
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    if (all || nearchange[i] > 0.0 || changed[i] == step) quiet[i] = quiet_row(i);
+  const int nlocal = atom->nlocal;
+  auto find_quiet = [&](int i) {
+    quiet[i] = quiet_row(i);
+    if (!quiet[i]) visit(i);
+  };
+  if (all)
+    for (int i = 0; i < nlocal; i++) find_quiet(i);
+  else {
+    for (const int i : changed_now) find_quiet(i);
+    for (const int j : marked)
+      if (j < nlocal && nearchange[j] > 0.0) find_quiet(j);
   }
 }
 
@@ -474,21 +562,61 @@ bool FixSleep::touched_by_waker(int j)
   return false;
 }
 
+/* ----------------------------------------------------------------------
+   owned atom i changes state at the end of this step (next) or, woken by
+   touch, at this step: the sleepers' count follows, the atom is visited
+------------------------------------------------------------------------- */
+
+void FixSleep::change_state(int i, bool asleep, bigint when)
+{
+  set_asleep(i, asleep);
+  if (!asleep) slow[i] = 0.0;
+  changed[i] = when;
+  const double sign = asleep ? 1.0 : -1.0;
+  asleep_count += sign;
+  asleep_neighs += sign * list->numneigh[i];
+  if (asleep)
+    waker[i] = 0;    // sleepers are never wakers; the awake are found anew each step
+  if (when == update->ntimestep)
+    changed_now.push_back(i);
+  else
+    changed_next.push_back(i);
+  visit(i);
+}
+
 /* ---------------------------------------------------------------------- */
 
 void FixSleep::wake_by_touch(int i)
 {
-  set_asleep(i, false);
-  slow[i] = 0.0;
-  changed[i] = update->ntimestep;
+  change_state(i, false, update->ntimestep);
   nwoke_touch++;
+}
+
+/* ----------------------------------------------------------------------
+   owned atom i of the group takes a new reference at this step's end
+------------------------------------------------------------------------- */
+
+void FixSleep::request_reref(int i)
+{
+  if (reref[i] || !(atom->mask[i] & groupbit)) return;
+  reref[i] = 1;
+  reref_list.push_back(i);
+  visit(i);
 }
 
 /* ----------------------------------------------------------------------
    after the neighbor lists are current, before any force: wake sleepers
    that a waker overlaps, then mark the sleepers touching an atom whose
    state changed for this step (they take a new reference at its end), and
-   send the states to the ghosts
+   send the states to the ghosts.
+
+   Between list builds the work goes over lists, not over every atom: the
+   atoms outside the group and those of the group visited at the step's
+   end (every awake one, every sleeper whose row is not quiet), the atoms
+   whose state changed, and those a request reached. A quiet sleeper
+   feels nothing at all (no contact with it is computed, and no fix on
+   ID_awake reaches it): its load stays what it was when it was last
+   tested, so it is not visited until a change near it.
 ------------------------------------------------------------------------- */
 
 void FixSleep::pre_force(int /*vflag*/)
@@ -500,10 +628,18 @@ void FixSleep::pre_force(int /*vflag*/)
   double **v = atom->v;
   int *mask = atom->mask;
   const double speed2 = speed * speed;
-
-  const int inum = list->inum;
-  const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
+
+  // after a list build (atoms sorted, exchanged, new), or a step without
+  // this fix, from every atom; else the last step's changes
+  const bool rebuild = lists_step != step - 1 || neighbor->ago == 0;
+  if (rebuild)
+    rebuild_lists();
+  else {
+    changed_now.swap(changed_next);
+    changed_next.clear();
+  }
+  lists_step = step;
 
   // wakers: awake atoms faster than speed, and every atom outside the group
   auto is_waker = [&](int i) {
@@ -513,20 +649,21 @@ void FixSleep::pre_force(int /*vflag*/)
 
   // from the owned atoms (their states are current): each side's work, the
   // neighbors its scan visits, the sleepers, and the grains that may fall
-  // asleep at this step's end (slow for all but this step)
-  double mine[4] = {0.0, 0.0, 0.0, 0.0}, all[4];    // neighbors of wakers, of sleepers; sleepers; candidates
+  // asleep at this step's end (slow for all but this step). Every awake
+  // atom of the group is among the visits.
+  double waker_neighs = 0.0;
   candidates.clear();
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
+  for (const int i : outside) {
     waker[i] = is_waker(i);
-    if (waker[i]) mine[0] += numneigh[i];
-    if (mask[i] & sleepbit) {
-      mine[1] += numneigh[i];
-      mine[2] += 1.0;
-    } else if (derived && (mask[i] & groupbit) && slow[i] + 1.0 >= nsleep)
-      candidates.push_back(i);
+    if (waker[i]) waker_neighs += numneigh[i];
   }
-  mine[3] = candidates.size();
+  for (const int i : visits) {
+    if (mask[i] & sleepbit) continue;
+    waker[i] = is_waker(i);
+    if (waker[i]) waker_neighs += numneigh[i];
+    if (derived && slow[i] + 1.0 >= nsleep) candidates.push_back(i);
+  }
+  double mine[4] = {waker_neighs, asleep_neighs, asleep_count, static_cast<double>(candidates.size())}, all[4];
   MPI_Allreduce(mine, all, 4, MPI_DOUBLE, MPI_SUM, world);
   const bool anyasleep = all[2] > 0.0;
   const bool anycandidate = all[3] > 0.0;
@@ -545,16 +682,20 @@ void FixSleep::pre_force(int /*vflag*/)
 
   if (touch_test) {
     if (by_wakers) {
-      for (int i = 0; i < nall; i++) request[i] = 0.0;
-      for (int ii = 0; ii < inum; ii++)
-        if (waker[ilist[ii]]) request_touching_sleepers(ilist[ii]);
+      for (const int i : outside)
+        if (waker[i]) request_touching_sleepers(i);
+      for (const int i : visits)
+        if (waker[i]) request_touching_sleepers(i);
       reverse_size = 1;
       comm->reverse_comm(this, 1);
-      for (int i = 0; i < nlocal; i++)
-        if (request[i] > 0.0 && (mask[i] & sleepbit)) wake_by_touch(i);
+      for (const int j : marked)
+        if (j < nlocal && request[j] > 0.0 && (mask[j] & sleepbit)) wake_by_touch(j);
+      clear_marks();
     } else {
       // an owned sleeper's full list holds every atom it may touch (ghosts
       // included): no communication
+      const int inum = list->inum;
+      const int *ilist = list->ilist;
       for (int ii = 0; ii < inum; ii++) {
         const int j = ilist[ii];
         if ((mask[j] & sleepbit) && touched_by_waker(j)) wake_by_touch(j);
@@ -570,31 +711,29 @@ void FixSleep::pre_force(int /*vflag*/)
   for (const int i : candidates)
     if (touched_by_waker(i)) slow[i] = MIN(slow[i], static_cast<double>(nsleep) - 2.0);
 
-  // sleepers touching an atom that changed state for this step, and the
-  // atoms near one (their quiet may change)
+  // sleepers touching an atom that changed state for this step take a new
+  // reference, and the atoms near one find their quiet anew
   if (anyasleep) {
-    for (int i = 0; i < nall; i++) request[i] = nearchange[i] = 0.0;
-    for (int ii = 0; ii < inum; ii++) {
-      const int i = ilist[ii];
-      if (changed[i] == step) request_touching_sleepers(i, nearchange);
-    }
+    for (const int i : changed_now) request_touching_sleepers(i, nearchange);
     reverse_size = 2;
     comm->reverse_comm(this, 2);
   }
-  for (int i = 0; i < nlocal; i++) reref[i] = (anyasleep && request[i] > 0.0) || changed[i] == step;
+  for (const int i : changed_now) request_reref(i);
+  for (const int j : marked)
+    if (j < nlocal && request[j] > 0.0) request_reref(j);
 
   comm->forward_comm(this);
 
   // the rows the pair style skips at this step, once the ghosts hold
-  // this step's states: all of them after a list build (atoms sorted,
-  // exchanged, new neighbours) or a step without them, else where a
-  // state changed
+  // this step's states: all of them after a list build or a step without
+  // them, else where a state changed
   if (anyasleep) {
-    update_quiet(quiet_step != step - 1 || neighbor->ago == 0);
+    update_quiet(rebuild || quiet_step != step - 1);
     quiet_step = step;
     quiet_current = true;
   } else
     quiet_step = -1;
+  clear_marks();
 }
 
 /* ----------------------------------------------------------------------
@@ -612,18 +751,23 @@ static inline bool load_exceeds(const double *force, const double *torque, doubl
 /* ----------------------------------------------------------------------
    after the step's forces and integration: sleepers test their load (or
    take a new reference), awake grains count their slow and steady steps
-   and fall asleep; sleepers are left with zero velocity, spin, force and
-   torque, so the next step's integration does not move them
+   and fall asleep; while another fix reaches sleepers they are left with
+   zero velocity, spin, force and torque, so that the next step's
+   integration does not move them. Over the visits: a quiet sleeper,
+   tested once with the load it keeps, leaves them.
 ------------------------------------------------------------------------- */
 
 void FixSleep::end_of_step()
 {
   if (!derived) {
     derive_defaults();
-    if (!derived) return;
+    if (!derived) {
+      lists_step = -1;    // the lists' step-end upkeep skipped: found anew
+      return;
+    }
   }
+  const bool quiet_valid = quiet_current;
   quiet_current = false;    // states change from here on
-  const int nlocal = atom->nlocal;
   const bigint next = update->ntimestep + 1;
   double **v = atom->v, **omega = atom->omega, **f = atom->f, **torque = atom->torque;
   double *radius = atom->radius, *rmass = atom->rmass;
@@ -633,41 +777,43 @@ void FixSleep::end_of_step()
   const double dtf = 0.5 * update->dt * force->ftm2v;
   const double dtfrotate = dtf / SPHERE_INERTIA;
 
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    bool asleep = mask[i] & sleepbit;
+  std::size_t kept = 0;
+  for (std::size_t n = 0; n < visits.size(); n++) {
+    const int i = visits[n];
+    const bool was_asleep = mask[i] & sleepbit;
+    bool asleep = was_asleep;
     if (asleep) {
       // left out by the fixes gravity on ID_awake, the sleeper's weight is
-      // added here, as they would add it: the load and its reference are
+      // counted here, as they would add it: the load and its reference are
       // the same numbers whether or not gravity reaches sleepers
-      if (!zero_sleepers)
-        for (int k = 0; k < 3; k++) f[i][k] += rmass[i] * gawake[k];
+      double load[3];
+      for (int k = 0; k < 3; k++) load[k] = zero_sleepers ? f[i][k] : f[i][k] + rmass[i] * gawake[k];
       if (reref[i]) {
         for (int k = 0; k < 3; k++) {
-          loadref[i][k] = f[i][k];
+          loadref[i][k] = load[k];
           loadref[i][3 + k] = torque[i][k];
         }
       } else {
         double dforce[3], dtorque[3];
-        MathExtra::sub3(f[i], loadref[i], dforce);
+        MathExtra::sub3(load, loadref[i], dforce);
         MathExtra::sub3(torque[i], loadref[i] + 3, dtorque);
         if (load_exceeds(dforce, dtorque, force_frac * rmass[i] * gmag, radius[i])) {
           // awake: keeps the half kick of this step's force (velocity
           // Verlet from rest). Left out of the integrator, it gets here the
-          // half kick fix nve/sphere would have given it (solid spheres):
-          // the same run, to the bit, as with the sleepers integrated
+          // half kick fix nve/sphere would have given it (solid spheres),
+          // and its force the weight, for the next step's half kick: the
+          // same run, to the bit, as with the sleepers integrated
           if (!zero_sleepers) {
             const double dtfm = dtf / rmass[i];
             const double dtirotate = dtfrotate / (radius[i] * radius[i] * rmass[i]);
             for (int k = 0; k < 3; k++) {
+              f[i][k] = load[k];
               v[i][k] += dtfm * f[i][k];
               omega[i][k] += dtirotate * torque[i][k];
             }
           }
-          set_asleep(i, false);
+          change_state(i, false, next);
           asleep = false;
-          slow[i] = 0.0;
-          changed[i] = next;
           nwoke_force++;
         }
       }
@@ -677,9 +823,8 @@ void FixSleep::end_of_step()
       const bool steady = !load_exceeds(f[i], torque[i], steady_frac * rmass[i] * gmag, radius[i]);
       slow[i] = (v2 < speed2 && w2 < speed2 && steady) ? slow[i] + 1.0 : 0.0;
       if (slow[i] >= nsleep) {
-        set_asleep(i, true);
+        change_state(i, true, next);
         asleep = true;
-        changed[i] = next;
         nfell++;
         if (!zero_sleepers) {
           v[i][0] = v[i][1] = v[i][2] = 0.0;
@@ -693,8 +838,17 @@ void FixSleep::end_of_step()
       f[i][0] = f[i][1] = f[i][2] = 0.0;
       torque[i][0] = torque[i][1] = torque[i][2] = 0.0;
     }
-    vector_atom[i] = asleep ? 1.0 : 0.0;
+    // a sleeper that stays asleep in a quiet row has been tested with the
+    // load it keeps (its weight, nothing else, with no fix but those on
+    // ID_awake reaching it): it leaves the visits
+    if (!zero_sleepers && was_asleep && asleep && quiet_valid && quiet[i])
+      visiting[i] = 0;
+    else
+      visits[kept++] = i;
   }
+  visits.resize(kept);
+  for (const int i : reref_list) reref[i] = 0;
+  reref_list.clear();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -734,7 +888,9 @@ double FixSleep::compute_vector(int n)
 double FixSleep::memory_usage()
 {
   return (double) atom->nmax * NPERATOM * sizeof(double) +
-      (double) nmax_request * (2 * sizeof(double) + 3 * sizeof(int));
+      (double) nmax_request * (2 * sizeof(double) + 4 * sizeof(int)) +
+      (double) (visits.capacity() + outside.capacity() + marked.capacity() + reref_list.capacity() +
+                changed_now.capacity() + changed_next.capacity() + candidates.capacity()) * sizeof(int);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -877,7 +1033,12 @@ void FixSleep::unpack_reverse_comm(int n, int *list_, double *buf)
 {
   int m = 0;
   for (int k = 0; k < n; k++) {
-    request[list_[k]] += buf[m++];
-    if (reverse_size == 2) nearchange[list_[k]] += buf[m++];
+    const int j = list_[k];
+    const double req = buf[m++];
+    const double near = reverse_size == 2 ? buf[m++] : 0.0;
+    if (req == 0.0 && near == 0.0) continue;
+    mark(j);
+    request[j] += req;
+    nearchange[j] += near;
   }
 }

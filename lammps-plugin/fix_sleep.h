@@ -79,9 +79,19 @@ class FixSleep : public Fix {
   // (full list) is awake, so the pair style skips its row; current for
   // this step's forces from pre_force to end_of_step (quiet_step)
   int *quiet;
+  // between list builds the per-step work goes over lists of owned atoms:
+  // those visited at the step's end (every awake atom of the group, every
+  // sleeper whose row is not quiet, any that changes or takes a new
+  // reference), those outside the group (always wakers), those whose state
+  // changed for this step and for the next, those asleep; request and
+  // nearchange stay zero but at the marked atoms (owned or ghost)
+  std::vector<int> visits, outside, changed_now, changed_next, marked, reref_list;
+  int *visiting;         // 1: in visits
   bigint quiet_step;     // step of the last pre_force that updated quiet (-1: none valid)
   bool quiet_current;    // quiet holds this step's states (pre_force to end_of_step)
   int reverse_size;      // values per atom in the next reverse communication (1 or 2)
+  bigint lists_step;     // step of the last pre_force, whose lists run on (-1: found anew)
+  double asleep_count, asleep_neighs;    // owned sleepers, and their neighbors (full list)
   std::vector<int> candidates;    // owned grains that may fall asleep at this step's end
   int nmax_request;
 
@@ -94,6 +104,12 @@ class FixSleep : public Fix {
   void set_asleep(int, bool);
   void grow_request();
   void request_touching_sleepers(int, double *near = nullptr);
+  void mark(int);
+  void clear_marks();
+  void visit(int);
+  void rebuild_lists();
+  void change_state(int, bool, bigint);
+  void request_reref(int);
   void update_quiet(bool);
   int quiet_row(int) const;
   bool shares_atoms(class Fix *) const;

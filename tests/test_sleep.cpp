@@ -245,7 +245,8 @@ TEST_F(SleepTest, ACoupleWakesASleeper)
 
 // The same on the pile integrated on sleep_awake: the torque fix, on
 // sleep_awake too, reaches the sleeper all the same (it ignores its group),
-// so the fix leaves sleepers out of its zeroing; the couple wakes it.
+// so the fix leaves sleepers out of its zeroing; the couple wakes it (each
+// run's first step visits every sleeper, quiet or not).
 TEST_F(SleepTest, ACoupleWakesASleeperLeftOutOfTheIntegrator)
 {
   expect_couple_wakes("sleep_awake");
@@ -270,6 +271,39 @@ void SleepTest::expect_couple_wakes(const std::string &moving)
   EXPECT_EQ(state()[k], 0.0) << "0.5 of its weight times its radius";
   EXPECT_GE(evaluate("f_sleep[4]"), 1.0);
   EXPECT_NE(gather("omega", 3)[3 * k + 1], 0.0) << "the woken grain turns under the couple";
+}
+
+// The pile with the integrator and gravity on every grain (the fix zeroes
+// the sleepers and visits all of them at every step's end) and on
+// sleep_awake (sleepers out of both loops; a quiet sleeper, tested once,
+// is not visited again until a change near it), then a grain dropped onto
+// it that wakes grains by touch and by load, and the pile falling asleep
+// again (time 1 ms, force and steady 1, for many changes of state in a
+// short run): the same run, bit for bit
+// (positions, velocities, spins, states and the fix's counts).
+TEST_F(SleepTest, TheAwakeGroupRunsTheZeroedRunToTheBit)
+{
+  auto drop = [&](const std::string &moving) {
+    pile("fix sleep all sleep time 1e-3 force 1 steady 1", moving);
+    cmd("run 25000");
+    const double top = evaluate("bound(all,zmax)");
+    cmds({"create_atoms 1 single 0.01 0.01 " + num(top + 0.006) + " units box", "set atom 41 diameter 0.004",
+          "set atom 41 density 14", "group dropped id 41", "velocity dropped set 0 0 -0.5"});
+    if (moving != "all") cmd("group sleep_awake union dropped");
+    cmd("run 40000");
+    std::vector<double> counts;
+    for (int n = 1; n <= 4; n++) counts.push_back(evaluate("f_sleep[" + std::to_string(n) + "]"));
+    return std::vector<std::vector<double>>{gather("x", 3), gather("v", 3), gather("omega", 3), state(), counts};
+  };
+  const auto zeroed = drop("all");
+  delete lmp;
+  lmp = make(MPI_COMM_WORLD);
+  const auto awake = drop("sleep_awake");
+  // (37 of 41 asleep at the end, 231 wakes by touch and 191 by load here)
+  EXPECT_GT(zeroed[4][2], 0.0) << "the dropped grain woke grains by touch";
+  EXPECT_GT(zeroed[4][3], 0.0) << "loads woke grains";
+  EXPECT_GE(zeroed[4][0], 20.0) << "most of the pile sleeps again";
+  expect_bitwise_equal(zeroed, awake, "0.08 s after the drop", {"x", "v", "omega", "state", "counts"});
 }
 
 // At every step's forces, a row the pair style skips (fix sleep's quiet)
