@@ -19,8 +19,8 @@ per pair, and a pair is computed when either grain is awake: at least the awake
 share of the pairs), plus w of a grain for each sleeper, before any work of the
 fix itself. So the run costs at least 1 - s (1 - w) of the run without sleeping
 grains: the largest saving is 1 / (1 - s (1 - w)), printed for w = 0 (a sleeper
-that costs nothing) and for the given weight (0.27, a sleeper's cost measured
-in a bed at rest by tests/bench/bench_sleeper_weight.sh). A saving of X needs s
+that costs nothing) and for the given weight (0.115, a sleeper's cost measured
+in a bed at rest by tests/bench/bench_sleeper_weight.sh, results/sleep/visits). A saving of X needs s
 at least (1 - 1/X) / (1 - w), printed for the target X (5 by default)."""
 import argparse
 import sys
@@ -68,7 +68,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("logs", nargs="+")
     ap.add_argument("--grains", type=int, help="grains in the fix's group (rows without Atoms)")
-    ap.add_argument("--weight", type=float, default=0.27, help="a sleeper's cost, an awake grain 1")
+    ap.add_argument("--weight", type=float, default=0.115, help="a sleeper's cost, an awake grain 1")
     ap.add_argument("--target", type=float, default=5.0)
     ap.add_argument("--column", default="f_sleep[1]",
                     help="the thermo column of the sleepers (c_probe_slow: the slow grains of a run without)")

@@ -116,6 +116,15 @@ function(tiny_release_test name out pass env)
   set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 300
     ENVIRONMENT "BED_FROM=${DECK_OUT}/tiny;${env}" PASS_REGULAR_EXPRESSION "${pass}")
 endfunction()
+# the decks make their output directory, parents included: a release into a
+# folder that does not exist yet writes its trajectory there
+add_test(NAME deck.release_makes_its_out_dir
+  COMMAND sh -c "rm -rf '${DECK_OUT}/new_out' && '${PROJECT_BINARY_DIR}/bin/lmp' -in in.release -log none \
+                 -var bed '${DECK_OUT}/tiny' -var out '${DECK_OUT}/new_out/a/b' -var maxtime 0.001 > /dev/null \
+                 && test -s '${DECK_OUT}/new_out/a/b/trajectory.dat' && echo 'out dir: ok'"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
+set_tests_properties(deck.release_makes_its_out_dir PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "out dir: ok")
 # a release ends once the intruder's bottom is within floor_gap of the floor:
 # the tiny bed is 16 mm deep, so 20 mm ends it at the first check (1 ms)
 tiny_release_test(deck.release_ends_on_the_floor floor "RELEASE time 0.0010 s .* on_floor 1 "
