@@ -924,7 +924,6 @@ void FixSleep::set_arrays(int i)
   changed[i] = -1.0;
   // a grain of the group joins ID_awake, so that an integrator on it moves the grain
   set_asleep(i, atom->mask[i] & sleepbit);
-  vector_atom[i] = (atom->mask[i] & sleepbit) ? 1.0 : 0.0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -977,7 +976,6 @@ void FixSleep::unpack_restart(int nlocal, int nth)
   slow[nlocal] = extra[nlocal][m++];
   for (int k = 0; k < 6; k++) loadref[nlocal][k] = extra[nlocal][m++];
   changed[nlocal] = extra[nlocal][m++];
-  vector_atom[nlocal] = (atom->mask[nlocal] & sleepbit) ? 1.0 : 0.0;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -83,8 +83,8 @@ class FixSleep : public Fix {
   // those visited at the step's end (every awake atom of the group, every
   // sleeper whose row is not quiet, any that changes or takes a new
   // reference), those outside the group (always wakers), those whose state
-  // changed for this step and for the next, those asleep; request and
-  // nearchange stay zero but at the marked atoms (owned or ghost)
+  // changed for this step and for the next; request and nearchange stay
+  // zero but at the marked atoms (owned or ghost)
   std::vector<int> visits, outside, changed_now, changed_next, marked, reref_list;
   int *visiting;         // 1: in visits
   bigint quiet_step;     // step of the last pre_force that updated quiet (-1: none valid)
@@ -101,7 +101,7 @@ class FixSleep : public Fix {
   bigint nfell, nwoke_touch, nwoke_force;    // this rank, this run
   double counts[4];
 
-  void set_asleep(int, bool);
+  void set_asleep(int, bool);    // the sleep and awake bits and the per-atom vector
   void grow_request();
   void request_touching_sleepers(int, double *near = nullptr);
   void mark(int);

@@ -289,7 +289,6 @@ TEST_F(SleepTest, TheAwakeGroupRunsTheZeroedRunToTheBit)
     const double top = evaluate("bound(all,zmax)");
     cmds({"create_atoms 1 single 0.01 0.01 " + num(top + 0.006) + " units box", "set atom 41 diameter 0.004",
           "set atom 41 density 14", "group dropped id 41", "velocity dropped set 0 0 -0.5"});
-    if (moving != "all") cmd("group sleep_awake union dropped");
     cmd("run 40000");
     std::vector<double> counts;
     for (int n = 1; n <= 4; n++) counts.push_back(evaluate("f_sleep[" + std::to_string(n) + "]"));
