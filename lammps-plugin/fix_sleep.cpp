@@ -33,10 +33,15 @@
      resting grains (a force chain under the intruder) without moving them,
      and a grain sheared between neighbours moving apart feels a couple
      with no net force.
-     The reference is taken anew whenever a touching neighbour changes
-     state, since a contact between two sleepers is no longer computed and
-     one with an awake atom is: without that, every state change would wake
-     the neighbours (deep in a bed a contact carries many weights).
+     When a touching neighbour changes state, the load jumps by the contact
+     that starts or stops being computed (a contact between two sleepers is
+     not computed, one with an awake atom is; deep in a bed a contact
+     carries many weights): the reference moves with the jump, so that the
+     departure the sleeper had carries over. The test measures the change
+     of its whole load since it fell asleep, however often its neighbours
+     change state; a reference taken anew at each change would forgive the
+     departure each time, and a sleeper among changing neighbours could
+     come to hold any load.
 
    A sleeper none of whose neighbours (full list) is awake is quiet: the
    pair style skips its row without visiting it (every pair in it is a
@@ -92,8 +97,8 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-// per-atom values in exchange and restart buffers: asleep, slow, loadref[6], changed
-static constexpr int NPERATOM = 9;
+// per-atom values in exchange and restart buffers: asleep, slow, loadref[6], departure[6], changed
+static constexpr int NPERATOM = 15;
 static constexpr double BIG = 1.0e30;
 static constexpr double SPHERE_INERTIA = 0.4;    // I / (m r^2), fix nve/sphere's for solid spheres
 enum { SCAN_AUTO, SCAN_WAKERS, SCAN_SLEEPERS };
@@ -101,7 +106,7 @@ enum { SCAN_AUTO, SCAN_WAKERS, SCAN_SLEEPERS };
 FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), speed(0.0), sleep_time(0.0), force_frac(0.1), steady_frac(0.1), speed_set(false),
     time_set(false), scan(SCAN_AUTO), gmag(0.0), zero_sleepers(true), zero_reported(-1), nsleep(1), slow(nullptr), loadref(nullptr),
-    changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), nearchange(nullptr),
+    departure(nullptr), changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), nearchange(nullptr),
     quiet(nullptr), visiting(nullptr), quiet_step(-1), quiet_current(false), reverse_size(1), lists_step(-1),
     asleep_count(0.0), asleep_neighs(0.0), nmax_request(0),
     list(nullptr), nfell(0), nwoke_touch(0), nwoke_force(0), derived(false)
@@ -183,6 +188,7 @@ FixSleep::~FixSleep()
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(slow);
   memory->destroy(loadref);
+  memory->destroy(departure);
   memory->destroy(changed);
   memory->destroy(vector_atom);
   memory->destroy(request);
@@ -571,6 +577,8 @@ void FixSleep::change_state(int i, bool asleep, bigint when)
 {
   set_asleep(i, asleep);
   if (!asleep) slow[i] = 0.0;
+  if (asleep)    // its reference is its load at the next step's end
+    for (int k = 0; k < 6; k++) departure[i][k] = 0.0;
   changed[i] = when;
   const double sign = asleep ? 1.0 : -1.0;
   asleep_count += sign;
@@ -789,12 +797,14 @@ void FixSleep::end_of_step()
       double load[3];
       for (int k = 0; k < 3; k++) load[k] = zero_sleepers ? f[i][k] : f[i][k] + rmass[i] * gawake[k];
       if (reref[i]) {
+        // the jump of a neighbour's change moves the reference; the
+        // departure of the last test carries over (zero for a new sleeper)
         for (int k = 0; k < 3; k++) {
-          loadref[i][k] = load[k];
-          loadref[i][3 + k] = torque[i][k];
+          loadref[i][k] = load[k] - departure[i][k];
+          loadref[i][3 + k] = torque[i][k] - departure[i][3 + k];
         }
       } else {
-        double dforce[3], dtorque[3];
+        double *dforce = departure[i], *dtorque = departure[i] + 3;
         MathExtra::sub3(load, loadref[i], dforce);
         MathExtra::sub3(torque[i], loadref[i] + 3, dtorque);
         if (load_exceeds(dforce, dtorque, force_frac * rmass[i] * gmag, radius[i])) {
@@ -899,6 +909,7 @@ void FixSleep::grow_arrays(int nmax)
 {
   memory->grow(slow, nmax, "sleep:slow");
   memory->grow(loadref, nmax, 6, "sleep:loadref");
+  memory->grow(departure, nmax, 6, "sleep:departure");
   memory->grow(changed, nmax, "sleep:changed");
   memory->grow(vector_atom, nmax, "sleep:vector_atom");
 }
@@ -909,6 +920,7 @@ void FixSleep::copy_arrays(int i, int j, int /*delflag*/)
 {
   slow[j] = slow[i];
   for (int k = 0; k < 6; k++) loadref[j][k] = loadref[i][k];
+  for (int k = 0; k < 6; k++) departure[j][k] = departure[i][k];
   changed[j] = changed[i];
   vector_atom[j] = vector_atom[i];
 }
@@ -920,7 +932,7 @@ void FixSleep::copy_arrays(int i, int j, int /*delflag*/)
 void FixSleep::set_arrays(int i)
 {
   slow[i] = 0.0;
-  for (int k = 0; k < 6; k++) loadref[i][k] = 0.0;
+  for (int k = 0; k < 6; k++) loadref[i][k] = departure[i][k] = 0.0;
   changed[i] = -1.0;
   // a grain of the group joins ID_awake, so that an integrator on it moves the grain
   set_asleep(i, atom->mask[i] & sleepbit);
@@ -932,7 +944,8 @@ int FixSleep::pack_exchange(int i, double *buf)
 {
   buf[0] = slow[i];
   for (int k = 0; k < 6; k++) buf[1 + k] = loadref[i][k];
-  buf[7] = changed[i];
+  for (int k = 0; k < 6; k++) buf[7 + k] = departure[i][k];
+  buf[13] = changed[i];
   return NPERATOM - 1;
 }
 
@@ -942,13 +955,14 @@ int FixSleep::unpack_exchange(int nlocal, double *buf)
 {
   slow[nlocal] = buf[0];
   for (int k = 0; k < 6; k++) loadref[nlocal][k] = buf[1 + k];
-  changed[nlocal] = buf[7];
+  for (int k = 0; k < 6; k++) departure[nlocal][k] = buf[7 + k];
+  changed[nlocal] = buf[13];
   vector_atom[nlocal] = (atom->mask[nlocal] & sleepbit) ? 1.0 : 0.0;
   return NPERATOM - 1;
 }
 
 /* ----------------------------------------------------------------------
-   restart: count, asleep, slow, loadref, changed
+   restart: count, asleep, slow, loadref, departure, changed
 ------------------------------------------------------------------------- */
 
 int FixSleep::pack_restart(int i, double *buf)
@@ -957,7 +971,8 @@ int FixSleep::pack_restart(int i, double *buf)
   buf[1] = (atom->mask[i] & sleepbit) ? 1.0 : 0.0;
   buf[2] = slow[i];
   for (int k = 0; k < 6; k++) buf[3 + k] = loadref[i][k];
-  buf[9] = changed[i];
+  for (int k = 0; k < 6; k++) buf[9 + k] = departure[i][k];
+  buf[15] = changed[i];
   return NPERATOM + 1;
 }
 
@@ -975,6 +990,7 @@ void FixSleep::unpack_restart(int nlocal, int nth)
   set_asleep(nlocal, extra[nlocal][m++] > 0.0);
   slow[nlocal] = extra[nlocal][m++];
   for (int k = 0; k < 6; k++) loadref[nlocal][k] = extra[nlocal][m++];
+  for (int k = 0; k < 6; k++) departure[nlocal][k] = extra[nlocal][m++];
   changed[nlocal] = extra[nlocal][m++];
 }
 

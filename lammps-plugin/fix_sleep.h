@@ -68,7 +68,8 @@ class FixSleep : public Fix {
 
   // per atom (owned; exchanged and in restart files)
   double *slow;          // steps slow and steady so far (awake atoms; one short of sleep while a waker touches)
-  double **loadref;      // force and torque from awake neighbours when the reference was taken (sleepers)
+  double **loadref;      // reference force and torque, against which a sleeper's load is tested
+  double **departure;    // load minus reference at the sleeper's last test: kept when the reference moves
   double *changed;       // step from which the atom's state differs (its contacts' computed status)
   // per atom, owned and ghost, within one step
   double *request;       // wake (pre_force) or re-reference (then) requested by a neighbour

@@ -212,6 +212,42 @@ TEST_F(SleepTest, ALoadWakesASleeper)
   EXPECT_GE(evaluate("f_sleep[4]"), 1.0);
 }
 
+// A sleeper's load is tested against what it carried when it fell asleep,
+// however often its neighbours change state: a neighbour's change moves the
+// reference by the jump of the contact that starts or stops being computed,
+// and the departure the sleeper had carries over. A sleeper takes 0.07 of its
+// weight (below force 0.1), a touching sleeper wakes (loaded for one step, so
+// that it hardly moves), and 0.07 more (0.14 in all) wake the first; a
+// reference taken anew at the neighbour's change would have forgiven the
+// first 0.07 and left it asleep.
+TEST_F(SleepTest, ADepartureCarriesOverANeighboursChange)
+{
+  pile("variable fz atom 0*id\nfix load all addforce 0 0 v_fz\nfix sleep all sleep");
+  cmd("run 25000");
+  const auto s = state();
+  int k = 0, j = 0;    // atom IDs of two touching sleepers
+  for (const auto &contact : pair_history())
+    if (s[contact.first.first - 1] == 1.0 && s[contact.first.second - 1] == 1.0) {
+      k = contact.first.first;
+      j = contact.first.second;
+      break;
+    }
+  ASSERT_GT(k, 0) << "two touching sleepers";
+  const std::string idk = std::to_string(k), idj = std::to_string(j);
+  const double wk = evaluate("mass[" + idk + "]*9.81"), wj = evaluate("mass[" + idj + "]*9.81");
+  const std::string on_k = "-(id==" + idk + ")*" + num(wk);
+  cmds({"variable fz atom " + on_k + "*0.07", "run 10"});
+  ASSERT_EQ(state()[k - 1], 1.0) << "0.07 of its weight";
+  cmds({"variable fz atom " + on_k + "*0.07-(id==" + idj + ")*" + num(wj), "run 1"});
+  cmds({"variable fz atom " + on_k + "*0.07", "run 10"});
+  ASSERT_EQ(state()[j - 1], 0.0) << "the neighbour woke";
+  ASSERT_EQ(state()[k - 1], 1.0) << "the neighbour's change alone does not wake it";
+  const double woke = evaluate("f_sleep[4]");
+  cmds({"variable fz atom " + on_k + "*0.14", "run 10"});
+  EXPECT_EQ(state()[k - 1], 0.0) << "0.14 of its weight since it fell asleep";
+  EXPECT_GT(evaluate("f_sleep[4]"), woke);
+}
+
 // A torque on one atom, set from the test (LAMMPS has no per-atom torque
 // fix): a couple on a grain, no net force.
 class FixTorqueOnAtom : public LAMMPS_NS::Fix {
