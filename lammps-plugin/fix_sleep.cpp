@@ -808,19 +808,21 @@ void FixSleep::end_of_step()
         MathExtra::sub3(load, loadref[i], dforce);
         MathExtra::sub3(torque[i], loadref[i] + 3, dtorque);
         if (load_exceeds(dforce, dtorque, force_frac * rmass[i] * gmag, radius[i])) {
-          // awake: keeps the half kick of this step's force (velocity
-          // Verlet from rest). Left out of the integrator, it gets here the
-          // half kick fix nve/sphere would have given it (solid spheres),
-          // and its force the weight, for the next step's half kick: the
-          // same run, to the bit, as with the sleepers integrated
-          if (!zero_sleepers) {
-            const double dtfm = dtf / rmass[i];
-            const double dtirotate = dtfrotate / (radius[i] * radius[i] * rmass[i]);
-            for (int k = 0; k < 3; k++) {
-              f[i][k] = load[k];
-              v[i][k] += dtfm * f[i][k];
-              omega[i][k] += dtirotate * torque[i][k];
-            }
+          // awake, from rest, with the half kick fix nve/sphere gives a
+          // solid sphere (velocity Verlet), whoever integrates it. Its
+          // whole load is its departure: its contacts with sleepers and
+          // walls, not computed, hold what they held when it fell asleep in
+          // balance (within steady, left out). The computed load alone
+          // lacks them, and would kick the grain with its awake
+          // neighbours' push unopposed, many weights deep in a bed. The
+          // force is kept for the next step's half kick
+          const double dtfm = dtf / rmass[i];
+          const double dtirotate = dtfrotate / (radius[i] * radius[i] * rmass[i]);
+          for (int k = 0; k < 3; k++) {
+            f[i][k] = dforce[k];
+            torque[i][k] = dtorque[k];
+            v[i][k] = dtfm * f[i][k];
+            omega[i][k] = dtirotate * torque[i][k];
           }
           change_state(i, false, next);
           asleep = false;

@@ -248,6 +248,34 @@ TEST_F(SleepTest, ADepartureCarriesOverANeighboursChange)
   EXPECT_GT(evaluate("f_sleep[4]"), woke);
 }
 
+// A grain woken by load starts from rest with its whole load: the half kick
+// and the force it keeps for the next step are what all its contacts put on
+// it, not the computed ones alone (its contacts with sleepers, skipped, hold
+// up its weight). A sleeper loaded past force (0.1) wakes at the step's end;
+// the force it keeps is compared with its whole force at the same position,
+// all contacts computed (a run 0). They differ by its balance when it fell
+// asleep, below steady (0.1 of its weight), and by one step's change of its
+// load: 0.2 of its weight bounds both. The computed load alone is off by the
+// support of its sleeping neighbours, about its weight.
+TEST_F(SleepTest, AGrainWokenByLoadStartsWithItsWholeLoad)
+{
+  pile("variable fz atom 0*id\nfix load all addforce 0 0 v_fz\nfix sleep all sleep");
+  cmd("run 25000");
+  const int k = first_sleeper();
+  ASSERT_GE(k, 0);
+  const std::string id = std::to_string(k + 1);
+  const double w = evaluate("mass[" + id + "]*9.81");
+  cmds({"variable fz atom -(id==" + id + ")*0.5*" + num(w), "run 1"});
+  ASSERT_EQ(state()[k], 0.0) << "woken by 0.5 of its weight";
+  const auto kept = gather("f", 3);
+  cmd("run 0");
+  const auto whole = gather("f", 3);
+  double d2 = 0.0;
+  for (int c = 0; c < 3; c++) d2 += (kept[3 * k + c] - whole[3 * k + c]) * (kept[3 * k + c] - whole[3 * k + c]);
+  EXPECT_LT(std::sqrt(d2), 0.2 * w) << "force kept " << kept[3 * k + 2] << ", whole " << whole[3 * k + 2]
+                                     << " (z), weight " << w;
+}
+
 // A torque on one atom, set from the test (LAMMPS has no per-atom torque
 // fix): a couple on a grain, no net force.
 class FixTorqueOnAtom : public LAMMPS_NS::Fix {
