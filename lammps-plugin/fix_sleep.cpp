@@ -798,11 +798,15 @@ void FixSleep::end_of_step()
       for (int k = 0; k < 3; k++) load[k] = zero_sleepers ? f[i][k] : f[i][k] + rmass[i] * gawake[k];
       if (reref[i]) {
         // the jump of a neighbour's change moves the reference; the
-        // departure of the last test carries over (zero for a new sleeper)
+        // departure of the last test carries over (zero for a new sleeper),
+        // kept as a test would find it now (rounded the same, whether or
+        // not the sleeper is tested at every step)
         for (int k = 0; k < 3; k++) {
           loadref[i][k] = load[k] - departure[i][k];
           loadref[i][3 + k] = torque[i][k] - departure[i][3 + k];
         }
+        MathExtra::sub3(load, loadref[i], departure[i]);
+        MathExtra::sub3(torque[i], loadref[i] + 3, departure[i] + 3);
       } else {
         double *dforce = departure[i], *dtorque = departure[i] + 3;
         MathExtra::sub3(load, loadref[i], dforce);
