@@ -362,7 +362,7 @@ TEST_F(SleepTest, TheAwakeGroupRunsTheZeroedRunToTheBit)
   delete lmp;
   lmp = make(MPI_COMM_WORLD);
   const auto awake = drop("sleep_awake");
-  // (37 of 41 asleep at the end, 231 wakes by touch and 191 by load here)
+  // (30 of 41 asleep at the end, 242 wakes by touch and 273 by load here)
   EXPECT_GT(zeroed[4][2], 0.0) << "the dropped grain woke grains by touch";
   EXPECT_GT(zeroed[4][3], 0.0) << "loads woke grains";
   EXPECT_GE(zeroed[4][0], 20.0) << "most of the pile sleeps again";
