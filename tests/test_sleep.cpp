@@ -46,6 +46,15 @@ class SleepTest : public LammpsTest {
     cmds({"timestep 2e-6", "run 175000"});
   }
   double sleeping() { return evaluate("f_sleep[1]"); }
+  // the pile with a per-atom load (variable fz; fix addforce before fix
+  // sleep, as it requires), settled: its first sleeper's index and weight
+  std::pair<int, double> loaded_pile()
+  {
+    pile("variable fz atom 0*id\nfix load all addforce 0 0 v_fz\nfix sleep all sleep");
+    cmd("run 25000");
+    const int k = first_sleeper();
+    return {k, k < 0 ? 0.0 : evaluate("mass[" + std::to_string(k + 1) + "]*9.81")};
+  }
   void expect_sleepers_still();
   void expect_restart_keeps_state(const std::string &moving);
   void expect_couple_wakes(const std::string &moving);
@@ -198,13 +207,9 @@ TEST_F(SleepTest, PairHistoryIsKeptWhileAsleepAndTouchWakes)
 // asleep, 0.5 weights wake it, without anything touching it.
 TEST_F(SleepTest, ALoadWakesASleeper)
 {
-  // the load (per-atom variable fz) added before fix sleep, as it requires
-  pile("variable fz atom 0*id\nfix load all addforce 0 0 v_fz\nfix sleep all sleep");
-  cmd("run 25000");
-  const int k = first_sleeper();
+  const auto [k, w] = loaded_pile();
   ASSERT_GE(k, 0);
   const std::string id = std::to_string(k + 1);
-  const double w = evaluate("mass[" + id + "]*9.81");
   cmds({"variable fz atom -(id==" + id + ")*0.05*" + num(w), "run 10"});
   EXPECT_EQ(state()[k], 1.0) << "0.05 of its weight";
   cmds({"variable fz atom -(id==" + id + ")*0.5*" + num(w), "run 10"});
@@ -222,8 +227,7 @@ TEST_F(SleepTest, ALoadWakesASleeper)
 // first 0.07 and left it asleep.
 TEST_F(SleepTest, ADepartureCarriesOverANeighboursChange)
 {
-  pile("variable fz atom 0*id\nfix load all addforce 0 0 v_fz\nfix sleep all sleep");
-  cmd("run 25000");
+  loaded_pile();
   const auto s = state();
   int k = 0, j = 0;    // atom IDs of two touching sleepers
   for (const auto &contact : pair_history())
@@ -259,12 +263,9 @@ TEST_F(SleepTest, ADepartureCarriesOverANeighboursChange)
 // support of its sleeping neighbours, about its weight.
 TEST_F(SleepTest, AGrainWokenByLoadStartsWithItsWholeLoad)
 {
-  pile("variable fz atom 0*id\nfix load all addforce 0 0 v_fz\nfix sleep all sleep");
-  cmd("run 25000");
-  const int k = first_sleeper();
+  const auto [k, w] = loaded_pile();
   ASSERT_GE(k, 0);
   const std::string id = std::to_string(k + 1);
-  const double w = evaluate("mass[" + id + "]*9.81");
   cmds({"variable fz atom -(id==" + id + ")*0.5*" + num(w), "run 1"});
   ASSERT_EQ(state()[k], 0.0) << "woken by 0.5 of its weight";
   const auto kept = gather("f", 3);
