@@ -229,8 +229,8 @@ void FixSleep::init()
   gmag = sqrt(MathExtra::lensq3(g));
   if (gmag == 0.0)
     error->all(FLERR, "Fix sleep needs fix gravity: its force threshold is a fraction of a grain's weight");
-  // the fixes gravity on ID_awake give sleepers no weight: a grain woken by
-  // load gets it at once, for the next step's half kick
+  // the fixes gravity on ID_awake give sleepers no weight: the load test
+  // counts it, as a load and reference gravity reaches would hold it
   gawake[0] = gawake[1] = gawake[2] = 0.0;
   for (auto &fix : modify->get_fix_by_style("^gravity")) {
     int dim;
