@@ -97,16 +97,20 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-// per-atom values in exchange and restart buffers: asleep, slow, loadref[6], departure[6], changed
+// per-atom values in exchange and restart buffers: asleep, slow, loadtest[12], changed
 static constexpr int NPERATOM = 15;
+// columns of loadtest: a sleeper's reference force and torque, and its departure from them
+static constexpr int NLOADTEST = 12;
+static constexpr int REF = 0;
+static constexpr int DEP = 6;
 static constexpr double BIG = 1.0e30;
 static constexpr double SPHERE_INERTIA = 0.4;    // I / (m r^2), fix nve/sphere's for solid spheres
 enum { SCAN_AUTO, SCAN_WAKERS, SCAN_SLEEPERS };
 
 FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), speed(0.0), sleep_time(0.0), force_frac(0.1), steady_frac(0.1), speed_set(false),
-    time_set(false), scan(SCAN_AUTO), gmag(0.0), zero_sleepers(true), zero_reported(-1), nsleep(1), slow(nullptr), loadref(nullptr),
-    departure(nullptr), changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), nearchange(nullptr),
+    time_set(false), scan(SCAN_AUTO), gmag(0.0), zero_sleepers(true), zero_reported(-1), nsleep(1), slow(nullptr), loadtest(nullptr),
+    changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), nearchange(nullptr),
     quiet(nullptr), visiting(nullptr), quiet_step(-1), quiet_current(false), reverse_size(1), lists_step(-1),
     asleep_count(0.0), asleep_neighs(0.0), nmax_request(0),
     list(nullptr), nfell(0), nwoke_touch(0), nwoke_force(0), derived(false)
@@ -187,8 +191,7 @@ FixSleep::~FixSleep()
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(slow);
-  memory->destroy(loadref);
-  memory->destroy(departure);
+  memory->destroy(loadtest);
   memory->destroy(changed);
   memory->destroy(vector_atom);
   memory->destroy(request);
@@ -578,7 +581,7 @@ void FixSleep::change_state(int i, bool asleep, bigint when)
   set_asleep(i, asleep);
   if (!asleep) slow[i] = 0.0;
   if (asleep)    // its reference is its load at the next step's end
-    for (int k = 0; k < 6; k++) departure[i][k] = 0.0;
+    for (int k = 0; k < 6; k++) loadtest[i][DEP + k] = 0.0;
   changed[i] = when;
   const double sign = asleep ? 1.0 : -1.0;
   asleep_count += sign;
@@ -796,21 +799,21 @@ void FixSleep::end_of_step()
       // the same numbers whether or not gravity reaches sleepers
       double load[3];
       for (int k = 0; k < 3; k++) load[k] = zero_sleepers ? f[i][k] : f[i][k] + rmass[i] * gawake[k];
+      double *ref = loadtest[i] + REF, *dforce = loadtest[i] + DEP, *dtorque = loadtest[i] + DEP + 3;
       if (reref[i]) {
         // the jump of a neighbour's change moves the reference; the
         // departure of the last test carries over (zero for a new sleeper),
         // kept as a test would find it now (rounded the same, whether or
         // not the sleeper is tested at every step)
         for (int k = 0; k < 3; k++) {
-          loadref[i][k] = load[k] - departure[i][k];
-          loadref[i][3 + k] = torque[i][k] - departure[i][3 + k];
+          ref[k] = load[k] - dforce[k];
+          ref[3 + k] = torque[i][k] - dtorque[k];
         }
-        MathExtra::sub3(load, loadref[i], departure[i]);
-        MathExtra::sub3(torque[i], loadref[i] + 3, departure[i] + 3);
+        MathExtra::sub3(load, ref, dforce);
+        MathExtra::sub3(torque[i], ref + 3, dtorque);
       } else {
-        double *dforce = departure[i], *dtorque = departure[i] + 3;
-        MathExtra::sub3(load, loadref[i], dforce);
-        MathExtra::sub3(torque[i], loadref[i] + 3, dtorque);
+        MathExtra::sub3(load, ref, dforce);
+        MathExtra::sub3(torque[i], ref + 3, dtorque);
         if (load_exceeds(dforce, dtorque, force_frac * rmass[i] * gmag, radius[i])) {
           // awake, from rest, with the half kick fix nve/sphere gives a
           // solid sphere (velocity Verlet), whoever integrates it. Its
@@ -914,8 +917,7 @@ double FixSleep::memory_usage()
 void FixSleep::grow_arrays(int nmax)
 {
   memory->grow(slow, nmax, "sleep:slow");
-  memory->grow(loadref, nmax, 6, "sleep:loadref");
-  memory->grow(departure, nmax, 6, "sleep:departure");
+  memory->grow(loadtest, nmax, NLOADTEST, "sleep:loadtest");
   memory->grow(changed, nmax, "sleep:changed");
   memory->grow(vector_atom, nmax, "sleep:vector_atom");
 }
@@ -925,8 +927,7 @@ void FixSleep::grow_arrays(int nmax)
 void FixSleep::copy_arrays(int i, int j, int /*delflag*/)
 {
   slow[j] = slow[i];
-  for (int k = 0; k < 6; k++) loadref[j][k] = loadref[i][k];
-  for (int k = 0; k < 6; k++) departure[j][k] = departure[i][k];
+  for (int k = 0; k < NLOADTEST; k++) loadtest[j][k] = loadtest[i][k];
   changed[j] = changed[i];
   vector_atom[j] = vector_atom[i];
 }
@@ -938,7 +939,7 @@ void FixSleep::copy_arrays(int i, int j, int /*delflag*/)
 void FixSleep::set_arrays(int i)
 {
   slow[i] = 0.0;
-  for (int k = 0; k < 6; k++) loadref[i][k] = departure[i][k] = 0.0;
+  for (int k = 0; k < NLOADTEST; k++) loadtest[i][k] = 0.0;
   changed[i] = -1.0;
   // a grain of the group joins ID_awake, so that an integrator on it moves the grain
   set_asleep(i, atom->mask[i] & sleepbit);
@@ -949,8 +950,7 @@ void FixSleep::set_arrays(int i)
 int FixSleep::pack_exchange(int i, double *buf)
 {
   buf[0] = slow[i];
-  for (int k = 0; k < 6; k++) buf[1 + k] = loadref[i][k];
-  for (int k = 0; k < 6; k++) buf[7 + k] = departure[i][k];
+  for (int k = 0; k < NLOADTEST; k++) buf[1 + k] = loadtest[i][k];
   buf[13] = changed[i];
   return NPERATOM - 1;
 }
@@ -960,15 +960,14 @@ int FixSleep::pack_exchange(int i, double *buf)
 int FixSleep::unpack_exchange(int nlocal, double *buf)
 {
   slow[nlocal] = buf[0];
-  for (int k = 0; k < 6; k++) loadref[nlocal][k] = buf[1 + k];
-  for (int k = 0; k < 6; k++) departure[nlocal][k] = buf[7 + k];
+  for (int k = 0; k < NLOADTEST; k++) loadtest[nlocal][k] = buf[1 + k];
   changed[nlocal] = buf[13];
   vector_atom[nlocal] = (atom->mask[nlocal] & sleepbit) ? 1.0 : 0.0;
   return NPERATOM - 1;
 }
 
 /* ----------------------------------------------------------------------
-   restart: count, asleep, slow, loadref, departure, changed
+   restart: count, asleep, slow, loadtest, changed
 ------------------------------------------------------------------------- */
 
 int FixSleep::pack_restart(int i, double *buf)
@@ -976,8 +975,7 @@ int FixSleep::pack_restart(int i, double *buf)
   buf[0] = NPERATOM + 1;
   buf[1] = (atom->mask[i] & sleepbit) ? 1.0 : 0.0;
   buf[2] = slow[i];
-  for (int k = 0; k < 6; k++) buf[3 + k] = loadref[i][k];
-  for (int k = 0; k < 6; k++) buf[9 + k] = departure[i][k];
+  for (int k = 0; k < NLOADTEST; k++) buf[3 + k] = loadtest[i][k];
   buf[15] = changed[i];
   return NPERATOM + 1;
 }
@@ -995,8 +993,7 @@ void FixSleep::unpack_restart(int nlocal, int nth)
                "it was written by another layout of fix sleep (pour the bed again)", id, count, NPERATOM + 1);
   set_asleep(nlocal, extra[nlocal][m++] > 0.0);
   slow[nlocal] = extra[nlocal][m++];
-  for (int k = 0; k < 6; k++) loadref[nlocal][k] = extra[nlocal][m++];
-  for (int k = 0; k < 6; k++) departure[nlocal][k] = extra[nlocal][m++];
+  for (int k = 0; k < NLOADTEST; k++) loadtest[nlocal][k] = extra[nlocal][m++];
   changed[nlocal] = extra[nlocal][m++];
 }
 

@@ -68,8 +68,9 @@ class FixSleep : public Fix {
 
   // per atom (owned; exchanged and in restart files)
   double *slow;          // steps slow and steady so far (awake atoms; one short of sleep while a waker touches)
-  double **loadref;      // reference force and torque, against which a sleeper's load is tested
-  double **departure;    // load minus reference at the sleeper's last test: kept when the reference moves
+  double **loadtest;     // a sleeper's reference force and torque, against which its load is tested
+                         // ([0..5]), and its load minus them at its last test, kept when the
+                         // reference moves ([6..11])
   double *changed;       // step from which the atom's state differs (its contacts' computed status)
   // per atom, owned and ghost, within one step
   double *request;       // wake (pre_force) or re-reference (then) requested by a neighbour
