@@ -809,11 +809,10 @@ void FixSleep::end_of_step()
           ref[k] = load[k] - dforce[k];
           ref[3 + k] = torque[i][k] - dtorque[k];
         }
-        MathExtra::sub3(load, ref, dforce);
-        MathExtra::sub3(torque[i], ref + 3, dtorque);
-      } else {
-        MathExtra::sub3(load, ref, dforce);
-        MathExtra::sub3(torque[i], ref + 3, dtorque);
+      }
+      MathExtra::sub3(load, ref, dforce);
+      MathExtra::sub3(torque[i], ref + 3, dtorque);
+      if (!reref[i]) {
         if (load_exceeds(dforce, dtorque, force_frac * rmass[i] * gmag, radius[i])) {
           // awake, from rest, with the half kick fix nve/sphere gives a
           // solid sphere (velocity Verlet), whoever integrates it. Its
