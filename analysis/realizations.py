@@ -1,6 +1,6 @@
 """Realizations of one release against realizations of another: is the difference real?
 
-usage: python -m analysis.realizations --until T --runs TRAJ... --against TRAJ...
+usage: python -m analysis.realizations --until T --runs TRAJ... --against TRAJ... [--every DT]
 
 Each trajectory is one realization of a release (the same bed and parameters,
 another rank count, decomposition or seed: round-off or the seed moves the
@@ -10,7 +10,10 @@ rotation (angle) there and the largest lateral displacement (horizontal) up
 to it, their mean and standard deviation. Then the difference of the means, runs minus against, with the
 bound of two standard errors of the difference, 2 sqrt(s1^2/n1 + s2^2/n2)
 (about 95 %, analysis.claims's rule): within the bound the groups cannot be
-told apart. Each group needs two trajectories at least."""
+told apart. Each group needs two trajectories at least. With --every DT, the
+same difference and bound at DT, 2 DT, ... up to that time as well: when a
+difference grows past its bound (a bias that builds up in one phase of the
+release)."""
 import argparse
 import sys
 
@@ -51,14 +54,38 @@ def compare_groups(runs, against):
     return out
 
 
+def series(trajectories, n_runs, every, until):
+    """[(t, compare_groups at t)] at every, 2 every, ... up to the time
+    records_at finds for `until`; the first n_runs trajectories are the runs."""
+    t_end = records_at(trajectories, until)[1]
+    out = []
+    for k in range(1, int(np.floor(t_end / every + 1e-9)) + 1):
+        recs, t = records_at(trajectories, k * every)
+        out.append((t, compare_groups(recs[:n_runs], recs[n_runs:])))
+    return out
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m analysis.realizations", description=__doc__.splitlines()[0])
     ap.add_argument("--until", type=float, required=True, help="compare at this time (s), or the last before it")
     ap.add_argument("--runs", nargs="+", required=True)
     ap.add_argument("--against", nargs="+", required=True)
+    ap.add_argument("--every", type=float, default=None,
+                    help="also print the differences at every this many s up to --until")
     a = ap.parse_args(argv)
+    if a.every is not None and not a.every > 0:
+        print(f"realizations: --every {a.every}: give a time step > 0 (s)", file=sys.stderr)
+        return 2
     try:
-        recs, t_end = records_at([readers.read_trajectory(p) for p in a.runs + a.against], a.until)
+        trajectories = [readers.read_trajectory(p) for p in a.runs + a.against]
+        if a.every is not None:
+            print("time (s)  " + "  ".join(f"{QUANTITIES[key][0]} runs - against, bound ({QUANTITIES[key][1]})"
+                                          for key in QUANTITIES))
+            for t, diffs in series(trajectories, len(a.runs), a.every, a.until):
+                print(f"{t:8.4f}  " + "  ".join(f"{QUANTITIES[key][2] * d:+9.3f} {QUANTITIES[key][2] * b:8.3f}"
+                                              f"{' *' if abs(d) > b else '  '}" for key, (d, b) in diffs.items()))
+            print("(*: past the bound)")
+        recs, t_end = records_at(trajectories, a.until)
         runs, against = recs[:len(a.runs)], recs[len(a.runs):]
         print(f"at {t_end:.4f} s (depth, angle) and up to it (largest lateral displacement):")
         for name, rs, paths in (("runs", runs, a.runs), ("against", against, a.against)):

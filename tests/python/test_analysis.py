@@ -500,6 +500,26 @@ def test_realizations_compare_means_against_two_standard_errors(tmp_path):
                               "--against", str(tmp_path / "b0.dat"), str(tmp_path / "b1.dat")]) == 2
 
 
+def test_realizations_series_follows_a_difference_as_it_builds_up(tmp_path):
+    from analysis import realizations
+    t = np.linspace(0, 0.1, 101)
+    zero = np.zeros_like(t)
+    # depths k t (k 10, 12, 14) against 10 t twice: at time s the difference
+    # of the means is 2 s and the bound 2 sd / sqrt(3) with sd 2 s (worked by hand)
+    names = [f"a{k}.dat" for k in (10, 12, 14)] + ["b0.dat", "b1.dat"]
+    slopes = [10, 12, 14, 10, 10]
+    trajectories = [trajectory_of(tmp_path / n, t, k * t, zero) for n, k in zip(names, slopes)]
+    rows = realizations.series(trajectories, 3, 0.02, 0.09)
+    assert [round(s, 12) for s, _ in rows] == [0.02, 0.04, 0.06, 0.08]
+    for s, diffs in rows:
+        assert abs(diffs["depth"][0] - 2 * s) < 1e-12
+        assert abs(diffs["depth"][1] - 4 * s / np.sqrt(3)) < 1e-12
+    paths = [str(tmp_path / n) for n in names]
+    for every, code in (("0.02", 0), ("0", 2)):
+        assert realizations.main(["--until", "0.09", "--every", every, "--runs"] + paths[:3]
+                                 + ["--against"] + paths[3:]) == code
+
+
 def test_snapshots_pick_the_first_the_last_and_their_times(tmp_path):
     # a run directory as in.release -var snapshots yes leaves it: frames every
     # 1000 steps of dt 1e-5 s (0.01 s) from step 0, and snap.end.png at the
