@@ -8,6 +8,7 @@
    fix sleep
 
    fix ID group sleep [speed v] [time t] [force f] [steady s] [scan auto|wakers|sleepers]
+                      [awake region-ID]
 
    A grain of the group that has been slow (speed and the surface speed of
    its spin, |omega| r, below v) and steady (net force below s of its
@@ -41,7 +42,12 @@
      of its whole load since it fell asleep, however often its neighbours
      change state; a reference taken anew at each change would forgive the
      departure each time, and a sleeper among changing neighbours could
-     come to hold any load.
+     come to hold any load;
+   - before any contact with it is computed in a step, when it is inside
+     the region of keyword awake. A grain inside it does not fall asleep
+     either: the region (a dynamic one, moving with an intruder) marks
+     where the approximation is not wanted, and the grains there are
+     computed in full.
 
    A sleeper none of whose neighbours (full list) is awake is quiet: the
    pair style skips its row without visiting it (every pair in it is a
@@ -72,8 +78,8 @@
    are zeroed at every step's end instead.
 
    Output: scalar, sleepers in the group; vector [1] sleepers, [2] falls
-   asleep, [3] wakes by touch, [4] wakes by load, the last three since
-   the fix was defined. Per-atom vector: 1 asleep, 0 awake. Restart files keep every
+   asleep, [3] wakes by touch, [4] wakes by load, [5] wakes in the awake
+   region, the last four since the fix was defined. Per-atom vector: 1 asleep, 0 awake. Restart files keep every
    atom's state (re-specify the fix with the same ID after read_restart).
 ------------------------------------------------------------------------- */
 
@@ -81,6 +87,7 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "domain.h"
 #include "error.h"
 #include "force.h"
 #include "group.h"
@@ -89,6 +96,7 @@
 #include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
+#include "region.h"
 #include "update.h"
 
 #include <cmath>
@@ -109,11 +117,11 @@ enum { SCAN_AUTO, SCAN_WAKERS, SCAN_SLEEPERS };
 
 FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), speed(0.0), sleep_time(0.0), force_frac(0.1), steady_frac(0.1), speed_set(false),
-    time_set(false), scan(SCAN_AUTO), gmag(0.0), zero_sleepers(true), zero_reported(-1), nsleep(1), slow(nullptr), loadtest(nullptr),
+    time_set(false), scan(SCAN_AUTO), idregion(nullptr), region(nullptr), gmag(0.0), zero_sleepers(true), zero_reported(-1), nsleep(1), slow(nullptr), loadtest(nullptr),
     changed(nullptr), request(nullptr), reref(nullptr), waker(nullptr), nearchange(nullptr),
     quiet(nullptr), visiting(nullptr), quiet_step(-1), quiet_current(false), reverse_size(1), lists_step(-1),
     asleep_count(0.0), asleep_neighs(0.0), nmax_request(0),
-    list(nullptr), nfell(0), nwoke_touch(0), nwoke_force(0), derived(false)
+    list(nullptr), nfell(0), nwoke_touch(0), nwoke_force(0), nwoke_region(0), derived(false)
 {
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag || !atom->rmass_flag)
     error->all(FLERR, "Fix sleep requires atom style sphere (radius, omega, torque, rmass)");
@@ -130,6 +138,14 @@ FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
         scan = SCAN_SLEEPERS;
       else
         error->all(FLERR, "Fix sleep scan must be auto, wakers or sleepers, got {}", arg[iarg + 1]);
+      iarg += 2;
+      continue;
+    }
+    if (strcmp(arg[iarg], "awake") == 0) {
+      if (!domain->get_region_by_id(arg[iarg + 1]))
+        error->all(FLERR, "Fix sleep awake: region {} does not exist (define it before the fix)", arg[iarg + 1]);
+      delete[] idregion;
+      idregion = utils::strdup(arg[iarg + 1]);
       iarg += 2;
       continue;
     }
@@ -151,7 +167,7 @@ FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, "Fix sleep steady must be in (0, 10] (fraction of a grain's weight), got {}", value);
       steady_frac = value;
     } else
-      error->all(FLERR, "Fix sleep: unknown keyword {} (speed, time, force, steady, scan)", arg[iarg]);
+      error->all(FLERR, "Fix sleep: unknown keyword {} (speed, time, force, steady, scan, awake)", arg[iarg]);
     iarg += 2;
   }
 
@@ -162,7 +178,7 @@ FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
 
   scalar_flag = 1;
   vector_flag = 1;
-  size_vector = 4;
+  size_vector = 5;
   global_freq = 1;
   extscalar = 0;
   extvector = 0;
@@ -188,6 +204,7 @@ FixSleep::FixSleep(LAMMPS *lmp, int narg, char **arg) :
 FixSleep::~FixSleep()
 {
   if (copymode) return;
+  delete[] idregion;
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(slow);
@@ -220,6 +237,11 @@ void FixSleep::init()
     error->all(FLERR, "Fix sleep needs pair_style granular/hertz/mindlin (it skips pairs of sleeping grains)");
   if (!utils::strmatch(update->integrate_style, "^verlet"))
     error->all(FLERR, "Fix sleep supports run_style verlet only");
+  if (idregion) {
+    region = domain->get_region_by_id(idregion);
+    if (!region) error->all(FLERR, "Fix sleep awake: region {} does not exist", idregion);
+    region->init();
+  }
 
   // |g|: the sum of every fix gravity's acceleration
   double g[3] = {0.0, 0.0, 0.0};
@@ -714,6 +736,19 @@ void FixSleep::pre_force(int /*vflag*/)
     }
   }
 
+  // sleepers inside the awake region wake, as by touch (before any force)
+  if (region) {
+    region->prematch();
+    if (anyasleep) {
+      double **x = atom->x;
+      for (int i = 0; i < nlocal; i++)
+        if ((mask[i] & sleepbit) && region->match(x[i][0], x[i][1], x[i][2])) {
+          change_state(i, false, step);
+          nwoke_region++;
+        }
+    }
+  }
+
   // a waker's contact is not steady: a grain it touches does not fall
   // asleep (it would be woken at the next step with its velocity and spin
   // zeroed, a drag on whatever moves it, the intruder's roll among them).
@@ -839,7 +874,7 @@ void FixSleep::end_of_step()
       const double v2 = MathExtra::lensq3(v[i]);
       const double w2 = MathExtra::lensq3(omega[i]) * radius[i] * radius[i];
       const bool steady = !load_exceeds(f[i], torque[i], steady_frac * rmass[i] * gmag, radius[i]);
-      slow[i] = (v2 < speed2 && w2 < speed2 && steady) ? slow[i] + 1.0 : 0.0;
+      slow[i] = (v2 < speed2 && w2 < speed2 && steady && !in_region(i)) ? slow[i] + 1.0 : 0.0;
       if (slow[i] >= nsleep) {
         change_state(i, true, next);
         asleep = true;
@@ -869,6 +904,17 @@ void FixSleep::end_of_step()
   reref_list.clear();
 }
 
+/* ----------------------------------------------------------------------
+   owned atom i inside the awake region (as prematched in this step's
+   pre_force: positions and the intruder do not move between it and the
+   step's end)
+------------------------------------------------------------------------- */
+
+bool FixSleep::in_region(int i) const
+{
+  return region && region->match(atom->x[i][0], atom->x[i][1], atom->x[i][2]);
+}
+
 /* ---------------------------------------------------------------------- */
 
 void *FixSleep::extract(const char *name, int &dim)
@@ -892,12 +938,12 @@ double FixSleep::compute_scalar()
 
 double FixSleep::compute_vector(int n)
 {
-  double mine[4] = {0.0, static_cast<double>(nfell), static_cast<double>(nwoke_touch),
-                    static_cast<double>(nwoke_force)};
+  double mine[5] = {0.0, static_cast<double>(nfell), static_cast<double>(nwoke_touch),
+                    static_cast<double>(nwoke_force), static_cast<double>(nwoke_region)};
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++)
     if ((mask[i] & groupbit) && (mask[i] & sleepbit)) mine[0] += 1.0;
-  MPI_Allreduce(mine, counts, 4, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(mine, counts, 5, MPI_DOUBLE, MPI_SUM, world);
   return counts[n];
 }
 

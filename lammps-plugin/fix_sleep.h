@@ -60,6 +60,8 @@ class FixSleep : public Fix {
   double steady_frac;    // steady: net force (torque) below this fraction of its weight (times its radius)
   bool speed_set, time_set;
   int scan;              // side of the contacts the touch test runs over (SCAN_*)
+  char *idregion;        // keyword awake: grains in this region stay awake (nullptr: none)
+  class Region *region;
   double gmag;           // |g| of the fix gravity (force per mass units)
   double gawake[3];      // the acceleration of the fixes gravity on ID_awake only (they skip sleepers)
   bool zero_sleepers;    // another fix integrates or pushes the group's atoms: sleepers' v, f zeroed each step
@@ -100,8 +102,8 @@ class FixSleep : public Fix {
   class NeighList *list;
   int sleepgroup, awakegroup;
 
-  bigint nfell, nwoke_touch, nwoke_force;    // this rank, this run
-  double counts[4];
+  bigint nfell, nwoke_touch, nwoke_force, nwoke_region;    // this rank, this run
+  double counts[5];
 
   void set_asleep(int, bool);    // the sleep and awake bits and the per-atom vector
   void grow_request();
@@ -116,6 +118,7 @@ class FixSleep : public Fix {
   int quiet_row(int) const;
   bool shares_atoms(class Fix *) const;
   bool touched_by_waker(int);
+  bool in_region(int) const;
   void wake_by_touch(int);
   void derive_defaults();
   bool derived;          // speed and time known (from the grains once the group holds any)

@@ -141,6 +141,12 @@ set_tests_properties(mpi2.deck_release_sleep_balances PROPERTIES TIMEOUT 600 PRO
 tiny_release_test(deck.release_sleep_leaves_sleepers_out sleep_awake "deck release: ok"
   "LOG_GREP=^fix sleep: no fix but those on group sleep_awake integrates or pushes the sleepers"
   -var sleep yes -var sleep_time 1e-3 -var sleep_force 10 -var maxtime 0.01)
+# sleep_near keeps the grains near the intruder awake: fix sleep gets the
+# region that follows the intruder (its centre, xcm of group intruder, is
+# evaluated at every step), the thermo rows its wakes there
+tiny_release_test(deck.release_sleep_near_keeps_a_zone_awake sleep_near "deck release: ok"
+  "LOG_GREP=^fix sleep grains sleep .* awake sleep_near_zone$"
+  -var sleep yes -var sleep_time 1e-3 -var sleep_force 10 -var sleep_near 0.005 -var maxtime 0.01)
 # the probe counts the grains (600 in the tiny bed), not the intruder's shell
 # spheres: at 1e9 m/s every grain is slower
 tiny_release_test(deck.release_probe_counts_the_grains probe "deck release: ok"
@@ -232,6 +238,15 @@ add_test(NAME deck.release_resumes_with_balance
           ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/release_resume_balance ${DECK_OUT}/tiny ${HELESHAW_PYTHON}
           -var balance yes)
 set_tests_properties(deck.release_resumes_with_balance PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "release resume: ok")
+
+# the same with sleeping grains and a zone kept awake near the intruder: the
+# resumed deck defines the zone's region before fix sleep reads its state
+add_test(NAME deck.release_resumes_with_sleep_near
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/release_resume_test.sh ${PROJECT_BINARY_DIR}/bin/lmp
+          ${PROJECT_SOURCE_DIR}/inputs ${DECK_OUT}/release_resume_sleep_near ${DECK_OUT}/tiny ${HELESHAW_PYTHON}
+          -var sleep yes -var sleep_time 1e-3 -var sleep_force 10 -var sleep_near 0.005)
+set_tests_properties(deck.release_resumes_with_sleep_near PROPERTIES FIXTURES_REQUIRED tiny_bed TIMEOUT 600
   PASS_REGULAR_EXPRESSION "release resume: ok")
 
 # scripts/cpu_samples.sh, the CPU sampler whose lines analysis.compare_runs

@@ -499,6 +499,35 @@ TEST_F(SleepTest, AGrainTouchingAWakerStaysAwake)
   EXPECT_GE(sleeping(), 20.0) << "the rest of the pile sleeps";
 }
 
+// Keyword awake: no grain inside the region is asleep at a step's end, and
+// a sleeper the region reaches wakes. The region covers the pile's half
+// x < 1 cm while the pile settles and 0.05 s on (the other half falls asleep), then moves
+// onto the other half: at the next step every sleeper is inside it and
+// wakes, and the grains it left cannot fall asleep in that one step (their
+// slow count starts at the step they leave it).
+TEST_F(SleepTest, TheAwakeRegionKeepsItsGrainsAwakeAndWakesWhatItReaches)
+{
+  pile("variable shift equal 0.0\n"
+       "region zone block -0.01 0.01 -1 1 -1 1 units box move v_shift NULL NULL\n"
+       "fix sleep all sleep awake zone");
+  cmd("run 25000");
+  auto x = gather("x", 3);
+  auto s = state();
+  int inside = 0;
+  for (size_t i = 0; i < s.size(); i++)
+    if (x[3 * i] < 0.01) {
+      inside++;
+      EXPECT_EQ(s[i], 0.0) << "atom " << i + 1 << " asleep inside the region";
+    }
+  const double asleep = sleeping();
+  EXPECT_GE(inside, 10) << "the region holds grains";
+  EXPECT_GE(asleep, 5.0) << "the half outside it falls asleep";
+  EXPECT_EQ(evaluate("f_sleep[5]"), 0.0);
+  cmds({"variable shift equal 0.02", "run 1"});
+  EXPECT_EQ(sleeping(), 0.0);
+  EXPECT_EQ(evaluate("f_sleep[5]"), asleep) << "every sleeper woken by the region";
+}
+
 // A restart file keeps who sleeps: read back with the fix re-specified,
 // the same atoms sleep and the pile goes on as it would have, bit for bit.
 TEST_F(SleepTest, RestartKeepsTheSleepState)
@@ -570,6 +599,8 @@ INSTANTIATE_TEST_SUITE_P(Keywords, SleepErrorTest,
                                            BadInput{"steady 11", "steady must be in (0, 10]"},
                                            BadInput{"speed", "keyword speed needs a value"},
                                            BadInput{"scan both", "scan must be auto, wakers or sleepers"},
+                                           BadInput{"awake nozone", "region nozone does not exist"},
+                                           BadInput{"awake", "keyword awake needs a value"},
                                            BadInput{"sleepy 1", "unknown keyword sleepy"}));
 
 // The scene's requirements: the pair style that skips sleepers, gravity for the weight
