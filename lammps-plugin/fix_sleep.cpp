@@ -739,14 +739,12 @@ void FixSleep::pre_force(int /*vflag*/)
   // sleepers inside the awake region wake, as by touch (before any force)
   if (region) {
     region->prematch();
-    if (anyasleep) {
-      double **x = atom->x;
+    if (anyasleep)
       for (int i = 0; i < nlocal; i++)
-        if ((mask[i] & sleepbit) && region->match(x[i][0], x[i][1], x[i][2])) {
+        if ((mask[i] & sleepbit) && in_region(i)) {
           change_state(i, false, step);
           nwoke_region++;
         }
-    }
   }
 
   // a waker's contact is not steady: a grain it touches does not fall
@@ -905,8 +903,8 @@ void FixSleep::end_of_step()
 }
 
 /* ----------------------------------------------------------------------
-   owned atom i inside the awake region (as prematched in this step's
-   pre_force: positions and the intruder do not move between it and the
+   owned atom i inside the awake region (prematched once in this step's
+   pre_force: neither the grains nor the intruder move between it and the
    step's end)
 ------------------------------------------------------------------------- */
 
