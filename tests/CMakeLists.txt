@@ -142,8 +142,8 @@ tiny_release_test(deck.release_sleep_leaves_sleepers_out sleep_awake "deck relea
   "LOG_GREP=^fix sleep: no fix but those on group sleep_awake integrates or pushes the sleepers"
   -var sleep yes -var sleep_time 1e-3 -var sleep_force 10 -var maxtime 0.01)
 # sleep_near keeps the grains near the intruder awake: fix sleep gets the
-# region that follows the intruder (its centre, xcm of group intruder, is
-# evaluated at every step), the thermo rows its wakes there
+# region that follows the intruder (its centre, fix body's, is evaluated at
+# every step), the thermo rows its wakes there
 tiny_release_test(deck.release_sleep_near_keeps_a_zone_awake sleep_near "deck release: ok"
   "LOG_GREP=^fix sleep grains sleep .* awake sleep_near_zone$"
   -var sleep yes -var sleep_time 1e-3 -var sleep_force 10 -var sleep_near 0.005 -var maxtime 0.01)
