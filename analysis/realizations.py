@@ -10,7 +10,9 @@ rotation (angle) there and the largest lateral displacement (horizontal) up
 to it, their mean and standard deviation. Then the difference of the means, runs minus against, with the
 bound of two standard errors of the difference, 2 sqrt(s1^2/n1 + s2^2/n2)
 (about 95 %, analysis.claims's rule): within the bound the groups cannot be
-told apart. Each group needs two trajectories at least. With --every DT, the
+told apart. The against group needs two trajectories at least; a single run
+takes the against group's standard deviation as its own (one realization of
+the same round-off), so that its bound is 2 s2 sqrt(1 + 1/n2). With --every DT, the
 same difference and bound at DT, 2 DT, ... up to that time as well: when a
 difference grows past its bound (a bias that builds up in one phase of the
 release)."""
@@ -44,12 +46,18 @@ def records_at(trajectories, until):
 
 def compare_groups(runs, against):
     """{key: (difference of the means, its bound)} for depth, xmax and angle;
-    each group a list of records_at's records, two at least."""
-    if len(runs) < 2 or len(against) < 2:
-        raise ValueError("each group needs two realizations at least (a standard deviation)")
+    each group a list of records_at's records, against two at least, runs one
+    at least (a single run scatters as one of against would)."""
+    if len(runs) < 1 or len(against) < 2:
+        raise ValueError("the against group needs two realizations at least (a standard deviation), "
+                         "the runs one at least")
     out = {}
     for key in QUANTITIES:
-        d, se = claims._diff(runs, against, key)
+        if len(runs) == 1:
+            v = np.array([r[key] for r in against], float)
+            d, se = runs[0][key] - v.mean(), v.std(ddof=1) * np.sqrt(1.0 + 1.0 / len(v))
+        else:
+            d, se = claims._diff(runs, against, key)
         out[key] = (d, 2.0 * se)
     return out
 

@@ -496,8 +496,15 @@ def test_realizations_compare_means_against_two_standard_errors(tmp_path):
     assert d["angle"] == (0.0, 0.0)
     with pytest.raises(ValueError, match="two realizations"):
         realizations.compare_groups(recs[:3], recs[3:4])
+    # a single run (b0, depth 0.80) against the three a (sd 0.16): difference -0.16,
+    # bound 2 * 0.16 * sqrt(1 + 1/3) = 0.3695 (worked by hand): its own scatter is
+    # taken as one of theirs
+    d = realizations.compare_groups(recs[3:4], recs[:3])
+    assert abs(d["depth"][0] + 0.16) < 1e-12 and abs(d["depth"][1] - 0.32 * np.sqrt(4 / 3)) < 1e-12
     assert realizations.main(["--until", "0.09", "--runs", str(tmp_path / "a10.dat"),
-                              "--against", str(tmp_path / "b0.dat"), str(tmp_path / "b1.dat")]) == 2
+                              "--against", str(tmp_path / "b0.dat"), str(tmp_path / "b1.dat")]) == 0
+    assert realizations.main(["--until", "0.09", "--runs", str(tmp_path / "a10.dat"),
+                              "--against", str(tmp_path / "b0.dat")]) == 2
 
 
 def test_realizations_series_follows_a_difference_as_it_builds_up(tmp_path):
