@@ -54,8 +54,9 @@ def compare_groups(runs, against):
     out = {}
     for key in QUANTITIES:
         if len(runs) == 1:
-            v = np.array([r[key] for r in against], float)
-            d, se = runs[0][key] - v.mean(), v.std(ddof=1) * np.sqrt(1.0 + 1.0 / len(v))
+            # s2 sqrt(1 + 1/n2) = its standard error sqrt(n2 + 1)
+            mean, sem = claims._stats(against, key)
+            d, se = runs[0][key] - mean, sem * np.sqrt(len(against) + 1.0)
         else:
             d, se = claims._diff(runs, against, key)
         out[key] = (d, 2.0 * se)
