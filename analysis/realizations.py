@@ -15,13 +15,21 @@ takes the against group's standard deviation as its own (one realization of
 the same round-off), so that its bound is 2 s2 sqrt(1 + 1/n2). With --every DT, the
 same difference and bound at DT, 2 DT, ... up to that time as well: when a
 difference grows past its bound (a bias that builds up in one phase of the
-release)."""
+release).
+
+With two runs or more, their scatter as well: the ratio of the two groups'
+variances, s1^2 / s2^2, against the points F(n1 - 1, n2 - 1) passes by chance
+with 5 % probability (analysis.averaging.f_upper; normal scatter assumed):
+above it the runs scatter wider than the against group, below the reciprocal
+point narrower, else the two scatters cannot be told apart. The means' bound
+above assumes nothing about the two being equal, but a single run's does."""
 import argparse
+import math
 import sys
 
 import numpy as np
 
-from analysis import claims, readers
+from analysis import averaging, claims, readers
 
 # record key: (label, printed unit, factor from SI)
 QUANTITIES = {"depth": ("depth", "mm", 1e3), "xmax": ("lateral", "mm", 1e3), "angle": ("angle", "rad", 1.0)}
@@ -61,6 +69,32 @@ def compare_groups(runs, against):
             d, se = claims._diff(runs, against, key)
         out[key] = (d, 2.0 * se)
     return out
+
+
+def compare_scatter(runs, against, p=0.05):
+    """{key: (s1^2 / s2^2, F(n1-1, n2-1)'s upper p point, 1 / F(n2-1, n1-1)'s)}
+    for depth, xmax and angle; each group two records at least."""
+    if len(runs) < 2 or len(against) < 2:
+        raise ValueError("each group needs two realizations at least (a standard deviation)")
+    out = {}
+    for key in QUANTITIES:
+        v1 = np.array([r[key] for r in runs], float)
+        v2 = np.array([r[key] for r in against], float)
+        var1, var2 = float(v1.var(ddof=1)), float(v2.var(ddof=1))
+        # identical against runs: any scatter of the runs is wider, none is no ratio
+        ratio = var1 / var2 if var2 > 0 else (math.inf if var1 > 0 else math.nan)
+        out[key] = (ratio,
+                    averaging.f_upper(p, len(v1) - 1, len(v2) - 1),
+                    1.0 / averaging.f_upper(p, len(v2) - 1, len(v1) - 1))
+    return out
+
+
+def scatter_verdict(ratio, upper, lower):
+    if ratio > upper:
+        return "wider"
+    if ratio < lower:
+        return "narrower"
+    return "not told apart"
 
 
 def series(trajectories, n_runs, every, until):
@@ -109,6 +143,10 @@ def main(argv=None):
             label, unit, k = QUANTITIES[key]
             verdict = "within" if abs(d) <= bound else "past"
             print(f"{label}: runs - against {k * d:+.3f} {unit}, bound {k * bound:.3f} {unit}: {verdict}")
+        if len(runs) > 1:
+            for key, (ratio, upper, lower) in compare_scatter(runs, against).items():
+                print(f"{QUANTITIES[key][0]} scatter: variance ratio runs / against {ratio:.3g}, "
+                      f"5 % points {lower:.3g} and {upper:.3g}: {scatter_verdict(ratio, upper, lower)}")
     except (OSError, ValueError, KeyError) as e:
         print(f"realizations: {e}", file=sys.stderr)
         return 2

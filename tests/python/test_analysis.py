@@ -507,6 +507,42 @@ def test_realizations_compare_means_against_two_standard_errors(tmp_path):
                               "--against", str(tmp_path / "b0.dat")]) == 2
 
 
+def test_f_upper_matches_the_published_table():
+    # upper 5 % and 1 % points of F(d1, d2) as printed in statistical tables
+    # (four significant figures): the quantile is a bisection to 1e-60 on the
+    # exact CDF, so the table's rounding is the tolerance
+    from analysis.averaging import f_upper
+    table = {(0.05, 1, 1): 161.45, (0.05, 1, 2): 18.513, (0.05, 2, 3): 9.5521, (0.05, 3, 2): 19.164,
+             (0.05, 4, 4): 6.3882, (0.05, 10, 20): 2.3479, (0.01, 3, 3): 29.457, (0.01, 5, 10): 5.6363}
+    for (p, d1, d2), value in table.items():
+        assert abs(f_upper(p, d1, d2) - value) < 5e-5 * value, (p, d1, d2)
+    # F(1, d2) is Student's t squared: t_{0.975, 2} = 4.303 (analysis.averaging's table)
+    assert abs(f_upper(0.05, 1, 2) ** 0.5 - 4.303) < 5e-4
+    assert np.isnan(f_upper(0.05, 0, 2)) and np.isnan(f_upper(1.5, 1, 2))
+
+
+def test_realizations_scatter_compares_the_variances_with_f():
+    from analysis import realizations
+
+    def recs(values):
+        return [{"depth": v, "xmax": v, "angle": 0.0 * v} for v in values]
+    wide, narrow = recs([0.0, 1.0, 2.0]), recs([0.0, 0.1, 0.2])
+    # variances 1 and 0.01 (worked by hand): ratio 100 against F(2, 2)'s 5 % point 19.0
+    d = realizations.compare_scatter(wide, narrow)
+    ratio, upper, lower = d["depth"]
+    assert abs(ratio - 100.0) < 1e-9 and abs(upper - 19.0) < 1e-9 and abs(lower - 1 / 19.0) < 1e-9
+    assert realizations.scatter_verdict(*d["depth"]) == "wider"
+    assert realizations.scatter_verdict(*realizations.compare_scatter(narrow, wide)["depth"]) == "narrower"
+    # variances 5/3 and 1: a ratio of 1.67 on three and two degrees of freedom
+    # lies between the 5 % points 1/9.55 and 19.16, well inside chance
+    assert realizations.scatter_verdict(*realizations.compare_scatter(
+        recs([0.0, 1.0, 2.0, 3.0]), recs([0.0, 1.0, 2.0]))["depth"]) == "not told apart"
+    # angles all 0: no ratio, nothing told apart
+    assert np.isnan(d["angle"][0]) and realizations.scatter_verdict(*d["angle"]) == "not told apart"
+    with pytest.raises(ValueError, match="two realizations"):
+        realizations.compare_scatter(wide[:1], narrow)
+
+
 def test_realizations_series_follows_a_difference_as_it_builds_up(tmp_path):
     from analysis import realizations
     t = np.linspace(0, 0.1, 101)
