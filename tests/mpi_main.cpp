@@ -5,9 +5,16 @@
 ------------------------------------------------------------------------- */
 
 // GoogleTest main for tests that create LAMMPS in-process: MPI is set up
-// once for all tests; under mpirun only rank 0 prints results.
+// once for all tests; under mpirun only rank 0 prints results. The test
+// process's scratch directory (lammps_fixture.h's scratch()) is removed when
+// every test passed and kept for inspection when one failed.
 #include <gtest/gtest.h>
 #include <mpi.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+#include <system_error>
 
 int main(int argc, char **argv)
 {
@@ -23,6 +30,10 @@ int main(int argc, char **argv)
   // a failure on any rank fails the test
   int rc_all = rc;
   MPI_Allreduce(&rc, &rc_all, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  if (me == 0 && rc_all == 0) {
+    std::error_code ignored;    // a directory that was never made is not an error
+    std::filesystem::remove_all(::testing::TempDir() + "heleshaw-test-" + std::to_string(getpid()), ignored);
+  }
   MPI_Finalize();
   return rc_all;
 }
