@@ -21,6 +21,7 @@
 #include "variable.h"
 
 #include "lammpsplugin.h"
+#include "scratch_dir.h"
 
 #include <dlfcn.h>
 #include <sys/stat.h>
@@ -50,7 +51,7 @@ inline const std::string &scratch()
     MPI_Comm_rank(MPI_COMM_WORLD, &me);
     long pid = me == 0 ? static_cast<long>(getpid()) : 0;
     MPI_Bcast(&pid, 1, MPI_LONG, 0, MPI_COMM_WORLD);
-    dir = ::testing::TempDir() + "heleshaw-test-" + std::to_string(pid) + "/";
+    dir = scratch_dir_of(pid);
     if (me == 0) mkdir(dir.c_str(), 0755);
     MPI_Barrier(MPI_COMM_WORLD);
   }

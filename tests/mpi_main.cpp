@@ -8,12 +8,13 @@
 // once for all tests; under mpirun only rank 0 prints results. The test
 // process's scratch directory (lammps_fixture.h's scratch()) is removed when
 // every test passed and kept for inspection when one failed.
+#include "scratch_dir.h"
+
 #include <gtest/gtest.h>
 #include <mpi.h>
 #include <unistd.h>
 
 #include <filesystem>
-#include <string>
 #include <system_error>
 
 int main(int argc, char **argv)
@@ -32,7 +33,7 @@ int main(int argc, char **argv)
   MPI_Allreduce(&rc, &rc_all, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   if (me == 0 && rc_all == 0) {
     std::error_code ignored;    // a directory that was never made is not an error
-    std::filesystem::remove_all(::testing::TempDir() + "heleshaw-test-" + std::to_string(getpid()), ignored);
+    std::filesystem::remove_all(scratch_dir_of(getpid()), ignored);
   }
   MPI_Finalize();
   return rc_all;
