@@ -147,6 +147,11 @@ tiny_release_test(deck.release_sleep_leaves_sleepers_out sleep_awake "deck relea
 tiny_release_test(deck.release_sleep_near_keeps_a_zone_awake sleep_near "deck release: ok"
   "LOG_GREP=^fix sleep grains sleep .* awake sleep_near_zone$"
   -var sleep yes -var sleep_time 1e-3 -var sleep_force 10 -var sleep_near 0.005 -var maxtime 0.01)
+# sleep_band keeps a band along the intruder's wall awake: fix sleep gets the
+# region fixed in space
+tiny_release_test(deck.release_sleep_band_keeps_a_band_awake sleep_band "deck release: ok"
+  "LOG_GREP=^fix sleep grains sleep .* awake sleep_band_zone$"
+  -var sleep yes -var sleep_time 1e-3 -var sleep_force 10 -var sleep_band 0.02 -var maxtime 0.01)
 # the probe counts the grains (600 in the tiny bed), not the intruder's shell
 # spheres: at 1e9 m/s every grain is slower
 tiny_release_test(deck.release_probe_counts_the_grains probe "deck release: ok"
@@ -303,7 +308,8 @@ set(BAD_DECK_VALUES
   "release|rest_time|-1|ERROR: rest_speed = 1.0e-3, rest_time = -1: give both > 0"
   "release|balance|maybe|ERROR: balance = maybe: give yes, no or auto"
   "release|balance_dims|y|ERROR: balance_dims = y: give x, z or xz"
-  "release|balance_sleeper|0|ERROR: balance_shell = 0.06, balance_sleeper = 0: give both > 0")
+  "release|balance_sleeper|0|ERROR: balance_shell = 0.06, balance_sleeper = 0: give both > 0"
+  "release|sleep_band|-1|ERROR: sleep_band = -1: give a distance from the wall x = 0 in .0, width = ")
 foreach(bad ${BAD_DECK_VALUES})
   string(REPLACE "|" ";" parts "${bad}")
   list(GET parts 0 deck)
@@ -325,6 +331,14 @@ foreach(bad ${BAD_DECK_VALUES})
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
   set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${expect}" ${deck_properties})
 endforeach()
+# fix sleep takes one awake region: sleep_band and sleep_near together are refused
+add_test(NAME deck.bad_release_sleep_band_with_sleep_near_is_refused
+  COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/tiny
+          -var sleep_band 0.02 -var sleep_near 0.005 -var out ${DECK_OUT}/bad -log none
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
+set_tests_properties(deck.bad_release_sleep_band_with_sleep_near_is_refused PROPERTIES
+  FIXTURES_REQUIRED tiny_bed
+  PASS_REGULAR_EXPRESSION "ERROR: sleep_band = 0.02, sleep_near = 0.005: give one of them")
 add_test(NAME deck.release_without_a_bed_says_to_pour_first
   COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/no-such-bed -log none
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
