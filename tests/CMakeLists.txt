@@ -152,6 +152,26 @@ tiny_release_test(deck.release_sleep_near_keeps_a_zone_awake sleep_near "deck re
 tiny_release_test(deck.release_sleep_band_keeps_a_band_awake sleep_band "deck release: ok"
   "LOG_GREP=^fix sleep grains sleep .* awake sleep_band_zone$"
   -var sleep yes -var sleep_time 1e-3 -var sleep_force 10 -var sleep_band 0.02 -var maxtime 0.01)
+# freeze_beyond holds the grains beyond it: in the tiny cell (0.09 m wide,
+# the intruder spanning x < 0.075 m) some grains lie beyond 0.08 m, and
+# none of them moves by a single bit (the largest displacement prints as 0)
+tiny_release_test(deck.release_freeze_holds_the_far_grains freeze "deck release: ok"
+  "LOG_GREP=^frozen: [1-9][0-9]* of 600 grains held beyond x = 0.08 m, the largest moved 0 m$"
+  -var freeze_beyond 0.08 -var maxtime 0.01)
+# with no grain beyond it (freeze_beyond = width) the release is the release
+# without, row for row to the last digit printed (balance off in both: auto
+# turns it on with frozen grains)
+add_test(NAME deck.release_freeze_with_no_grain_beyond_changes_nothing
+  COMMAND sh -c "mkdir -p '${DECK_OUT}/freeze_none' && cp '${DECK_OUT}/tiny'/bed.restart '${DECK_OUT}/tiny'/bed.params.in '${DECK_OUT}/freeze_none/' \
+                 && for f in 0 0.09; do '${PROJECT_BINARY_DIR}/bin/lmp' -in in.release -log none -var bed '${DECK_OUT}/freeze_none' \
+                      -var out '${DECK_OUT}/freeze_none/'$f -var freeze_beyond $f -var balance no -var maxtime 0.01 > /dev/null || exit 1; done \
+                 && grep -v '^#' '${DECK_OUT}/freeze_none/0/trajectory.dat' > '${DECK_OUT}/freeze_none/0.rows' \
+                 && grep -v '^#' '${DECK_OUT}/freeze_none/0.09/trajectory.dat' > '${DECK_OUT}/freeze_none/0.09.rows' \
+                 && test $(wc -l < '${DECK_OUT}/freeze_none/0.rows') -ge 10 \
+                 && cmp '${DECK_OUT}/freeze_none/0.rows' '${DECK_OUT}/freeze_none/0.09.rows' && echo 'freeze none: same'"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
+set_tests_properties(deck.release_freeze_with_no_grain_beyond_changes_nothing PROPERTIES
+  FIXTURES_REQUIRED tiny_bed TIMEOUT 300 PASS_REGULAR_EXPRESSION "freeze none: same")
 # the probe counts the grains (600 in the tiny bed), not the intruder's shell
 # spheres: at 1e9 m/s every grain is slower
 tiny_release_test(deck.release_probe_counts_the_grains probe "deck release: ok"
@@ -309,7 +329,9 @@ set(BAD_DECK_VALUES
   "release|balance|maybe|ERROR: balance = maybe: give yes, no or auto"
   "release|balance_dims|y|ERROR: balance_dims = y: give x, z or xz"
   "release|balance_sleeper|0|ERROR: balance_shell = 0.06, balance_sleeper = 0: give both > 0"
-  "release|sleep_band|-1|ERROR: sleep_band = -1: give a distance from the wall x = 0 in .0, width = ")
+  "release|sleep_band|-1|ERROR: sleep_band = -1: give a distance from the wall x = 0 in .0, width = "
+  "release|freeze_beyond|0.05|ERROR: freeze_beyond = 0.05: give a distance from the wall x = 0 in .2 R = 0.075, width = 0.09. m"
+  "release|freeze_beyond|0.1|ERROR: freeze_beyond = 0.1: give a distance from the wall x = 0 in .2 R = 0.075, width = 0.09. m")
 foreach(bad ${BAD_DECK_VALUES})
   string(REPLACE "|" ";" parts "${bad}")
   list(GET parts 0 deck)
@@ -339,6 +361,14 @@ add_test(NAME deck.bad_release_sleep_band_with_sleep_near_is_refused
 set_tests_properties(deck.bad_release_sleep_band_with_sleep_near_is_refused PROPERTIES
   FIXTURES_REQUIRED tiny_bed
   PASS_REGULAR_EXPRESSION "ERROR: sleep_band = 0.02, sleep_near = 0.005: give one of them")
+# frozen grains never wake: freeze_beyond with sleep yes is refused
+add_test(NAME deck.bad_release_freeze_beyond_with_sleep_is_refused
+  COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/tiny
+          -var freeze_beyond 0.08 -var sleep yes -var out ${DECK_OUT}/bad -log none
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
+set_tests_properties(deck.bad_release_freeze_beyond_with_sleep_is_refused PROPERTIES
+  FIXTURES_REQUIRED tiny_bed
+  PASS_REGULAR_EXPRESSION "ERROR: freeze_beyond = 0.08, sleep = yes: give one of them")
 add_test(NAME deck.release_without_a_bed_says_to_pour_first
   COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/no-such-bed -log none
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
