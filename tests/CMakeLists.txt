@@ -353,22 +353,23 @@ foreach(bad ${BAD_DECK_VALUES})
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
   set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${expect}" ${deck_properties})
 endforeach()
+# in.release refuses two options that exclude each other: its output must
+# match EXPECT; then the deck's -var pairs
+function(refused_release_pair_test name expect)
+  add_test(NAME ${name}
+    COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/tiny ${ARGN}
+            -var out ${DECK_OUT}/bad -log none
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED tiny_bed PASS_REGULAR_EXPRESSION "${expect}")
+endfunction()
 # fix sleep takes one awake region: sleep_band and sleep_near together are refused
-add_test(NAME deck.bad_release_sleep_band_with_sleep_near_is_refused
-  COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/tiny
-          -var sleep_band 0.02 -var sleep_near 0.005 -var out ${DECK_OUT}/bad -log none
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
-set_tests_properties(deck.bad_release_sleep_band_with_sleep_near_is_refused PROPERTIES
-  FIXTURES_REQUIRED tiny_bed
-  PASS_REGULAR_EXPRESSION "ERROR: sleep_band = 0.02, sleep_near = 0.005: give one of them")
+refused_release_pair_test(deck.bad_release_sleep_band_with_sleep_near_is_refused
+  "ERROR: sleep_band = 0.02, sleep_near = 0.005: give one of them"
+  -var sleep_band 0.02 -var sleep_near 0.005)
 # frozen grains never wake: freeze_beyond with sleep yes is refused
-add_test(NAME deck.bad_release_freeze_beyond_with_sleep_is_refused
-  COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/tiny
-          -var freeze_beyond 0.08 -var sleep yes -var out ${DECK_OUT}/bad -log none
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
-set_tests_properties(deck.bad_release_freeze_beyond_with_sleep_is_refused PROPERTIES
-  FIXTURES_REQUIRED tiny_bed
-  PASS_REGULAR_EXPRESSION "ERROR: freeze_beyond = 0.08, sleep = yes: give one of them")
+refused_release_pair_test(deck.bad_release_freeze_beyond_with_sleep_is_refused
+  "ERROR: freeze_beyond = 0.08, sleep = yes: give one of them"
+  -var freeze_beyond 0.08 -var sleep yes)
 add_test(NAME deck.release_without_a_bed_says_to_pour_first
   COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/no-such-bed -log none
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
