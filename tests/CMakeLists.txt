@@ -158,6 +158,11 @@ tiny_release_test(deck.release_sleep_band_keeps_a_band_awake sleep_band "deck re
 tiny_release_test(deck.release_freeze_holds_the_far_grains freeze "deck release: ok"
   "LOG_GREP=^frozen: [1-9][0-9]* of 600 grains held beyond x = 0.08 m, the largest moved 0 m$"
   -var freeze_beyond 0.08 -var maxtime 0.01)
+# freeze_below holds the grains below it, and with freeze_beyond the union of
+# the two: the tiny bed is 16 mm deep, most of it below 8 mm
+tiny_release_test(deck.release_freeze_below_holds_the_deep_grains freeze_below "deck release: ok"
+  "LOG_GREP=^frozen: [1-9][0-9]* of 600 grains held beyond x = 0.08 m or below z = 0.008 m, the largest moved 0 m$"
+  -var freeze_beyond 0.08 -var freeze_below 0.008 -var maxtime 0.01)
 # with no grain beyond it (freeze_beyond = width) the release is the release
 # without, row for row to the last digit printed (balance off in both: auto
 # turns it on with frozen grains)
@@ -331,7 +336,9 @@ set(BAD_DECK_VALUES
   "release|balance_sleeper|0|ERROR: balance_shell = 0.06, balance_sleeper = 0: give both > 0"
   "release|sleep_band|-1|ERROR: sleep_band = -1: give a distance from the wall x = 0 in .0, width = "
   "release|freeze_beyond|0.05|ERROR: freeze_beyond = 0.05: give a distance from the wall x = 0 in .2 R = 0.075, width = 0.09. m"
-  "release|freeze_beyond|0.1|ERROR: freeze_beyond = 0.1: give a distance from the wall x = 0 in .2 R = 0.075, width = 0.09. m")
+  "release|freeze_beyond|0.1|ERROR: freeze_beyond = 0.1: give a distance from the wall x = 0 in .2 R = 0.075, width = 0.09. m"
+  "release|freeze_below|0.005|ERROR: freeze_below = 0.005: give a height above the floor in .2 rhi = 0.0065, bed surface - 2 rhi = 0.009582. m"
+  "release|freeze_below|0.012|ERROR: freeze_below = 0.012: give a height above the floor in .2 rhi = 0.0065, bed surface - 2 rhi = 0.009582. m")
 foreach(bad ${BAD_DECK_VALUES})
   string(REPLACE "|" ";" parts "${bad}")
   list(GET parts 0 deck)
@@ -366,10 +373,13 @@ endfunction()
 refused_release_pair_test(deck.bad_release_sleep_band_with_sleep_near_is_refused
   "ERROR: sleep_band = 0.02, sleep_near = 0.005: give one of them"
   -var sleep_band 0.02 -var sleep_near 0.005)
-# frozen grains never wake: freeze_beyond with sleep yes is refused
+# frozen grains never wake: freeze_beyond or freeze_below with sleep yes is refused
 refused_release_pair_test(deck.bad_release_freeze_beyond_with_sleep_is_refused
   "ERROR: freeze_beyond = 0.08, sleep = yes: give one of them"
   -var freeze_beyond 0.08 -var sleep yes)
+refused_release_pair_test(deck.bad_release_freeze_below_with_sleep_is_refused
+  "ERROR: freeze_below = 0.008, sleep = yes: give one of them"
+  -var freeze_below 0.008 -var sleep yes)
 add_test(NAME deck.release_without_a_bed_says_to_pour_first
   COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/no-such-bed -log none
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
