@@ -380,6 +380,19 @@ refused_release_pair_test(deck.bad_release_freeze_beyond_with_sleep_is_refused
 refused_release_pair_test(deck.bad_release_freeze_below_with_sleep_is_refused
   "ERROR: freeze_below = 0.008, sleep = yes: give one of them"
   -var freeze_below 0.008 -var sleep yes)
+# grains_dump.in writes a restart file's grains (the tiny bed's 600) as one dump
+add_test(NAME deck.grains_dump_writes_the_grains
+  COMMAND sh -c "'${PROJECT_BINARY_DIR}/bin/lmp' -in grains_dump.in -log none -var file '${DECK_OUT}/tiny/bed.restart' \
+                   -var dump '${DECK_OUT}/tiny/grains.dump' > /dev/null \
+                 && sed -n 4p '${DECK_OUT}/tiny/grains.dump' && sed -n 9p '${DECK_OUT}/tiny/grains.dump'"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
+set_tests_properties(deck.grains_dump_writes_the_grains PROPERTIES FIXTURES_REQUIRED tiny_bed
+  PASS_REGULAR_EXPRESSION "^600\nITEM: ATOMS id x z radius")
+add_test(NAME deck.grains_dump_without_its_variables_says_what_to_give
+  COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in grains_dump.in -log none
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
+set_tests_properties(deck.grains_dump_without_its_variables_says_what_to_give PROPERTIES LABELS fast
+  PASS_REGULAR_EXPRESSION "ERROR: give -var file RESTART .a restart file. and -var dump FILE")
 add_test(NAME deck.release_without_a_bed_says_to_pour_first
   COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in in.release -var bed ${DECK_OUT}/no-such-bed -log none
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)

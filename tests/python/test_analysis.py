@@ -5,7 +5,7 @@ import os
 import numpy as np
 import pytest
 
-from analysis import averaging, claims, published, readers, rest_rule, scene_choice, study_cost
+from analysis import averaging, bed_motion, claims, published, readers, rest_rule, scene_choice, study_cost
 
 HERE = os.path.dirname(__file__)
 
@@ -804,3 +804,40 @@ def test_sleep_bound_reads_the_sleepers_and_bounds_the_saving(tmp_path):
     empty = tmp_path / "log.none"
     empty.write_text("Loop time of 1.0 on 1 procs for 10 steps with 100 atoms\n")
     assert sleep_bound.main(["--grains", "100", str(empty)]) == 2
+
+
+# --- bed motion between two dumps --------------------------------------------
+
+def _write_dump(path, rows):
+    with open(path, "w") as f:
+        f.write("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n%d\n" % len(rows))
+        f.write("ITEM: BOX BOUNDS mm mm mm\n0 1\n0 1\n0 1\nITEM: ATOMS id x z radius\n")
+        for r in rows:
+            f.write("%d %.17g %.17g 0.001\n" % r)
+
+
+def test_bed_motion_bins_by_the_first_position_and_matches_ids(tmp_path):
+    # four grains, the second dump in another id order: grain 1 moves 3 mm in x,
+    # grain 2 4 mm in z (both in the band x < 0.1), grains 3 and 4 stay (x >= 0.1)
+    before = [(1, 0.02, 0.05), (2, 0.05, 0.05), (3, 0.15, 0.05), (4, 0.18, 0.05)]
+    after = [(4, 0.18, 0.05), (3, 0.15, 0.05), (2, 0.05, 0.054), (1, 0.023, 0.05)]
+    _write_dump(tmp_path / "a.dump", before)
+    _write_dump(tmp_path / "b.dump", after)
+    rows = bed_motion.band_motion(bed_motion.read_dump(tmp_path / "a.dump"),
+                                  bed_motion.read_dump(tmp_path / "b.dump"), [0, 0.1, 0.2], [0, 0.1])
+    # exact to round-off of the differences of numbers near 0.05 (1e-15 m)
+    near, far = rows
+    assert near[4] == 2 and far[4] == 2
+    assert near[5] == pytest.approx(0.0015, abs=1e-15) and near[6] == pytest.approx(0.002, abs=1e-15)
+    assert near[7] == pytest.approx(0.0035, abs=1e-15) and near[8] == pytest.approx(0.004, abs=1e-15)
+    assert far[5:] == (0.0, 0.0, 0.0, 0.0)
+
+
+def test_bed_motion_refuses_dumps_of_other_atoms(tmp_path):
+    _write_dump(tmp_path / "a.dump", [(1, 0.0, 0.0), (2, 0.1, 0.0)])
+    _write_dump(tmp_path / "b.dump", [(1, 0.0, 0.0), (3, 0.1, 0.0)])
+    with pytest.raises(ValueError, match="ids differ"):
+        bed_motion.band_motion(bed_motion.read_dump(tmp_path / "a.dump"),
+                               bed_motion.read_dump(tmp_path / "b.dump"), [0, 1], [0, 1])
+    (tmp_path / "c.dump").write_text("no dump here\n")
+    assert bed_motion.main([str(tmp_path / "c.dump"), str(tmp_path / "a.dump")]) == 1
