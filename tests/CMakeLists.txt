@@ -387,7 +387,7 @@ add_test(NAME deck.grains_dump_writes_the_grains
                  && sed -n 4p '${DECK_OUT}/tiny/grains.dump' && sed -n 9p '${DECK_OUT}/tiny/grains.dump'"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)
 set_tests_properties(deck.grains_dump_writes_the_grains PROPERTIES FIXTURES_REQUIRED tiny_bed
-  PASS_REGULAR_EXPRESSION "^600\nITEM: ATOMS id x z radius")
+  PASS_REGULAR_EXPRESSION "^600\nITEM: ATOMS id x y z radius")
 add_test(NAME deck.grains_dump_without_its_variables_says_what_to_give
   COMMAND ${PROJECT_BINARY_DIR}/bin/lmp -in grains_dump.in -log none
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/inputs)

@@ -5,7 +5,7 @@ import os
 import numpy as np
 import pytest
 
-from analysis import averaging, bed_motion, claims, published, readers, rest_rule, scene_choice, study_cost
+from analysis import averaging, bed_motion, bed_overlaps, claims, published, readers, rest_rule, scene_choice, study_cost
 
 HERE = os.path.dirname(__file__)
 
@@ -841,3 +841,20 @@ def test_bed_motion_refuses_dumps_of_other_atoms(tmp_path):
                                bed_motion.read_dump(tmp_path / "b.dump"), [0, 1], [0, 1])
     (tmp_path / "c.dump").write_text("no dump here\n")
     assert bed_motion.main([str(tmp_path / "c.dump"), str(tmp_path / "a.dump")]) == 1
+
+
+def test_bed_overlaps_finds_each_contact_once_across_cells(tmp_path):
+    # radius 1 mm (cells 2 mm): A-B overlap 0.1 mm; D-E 0.05 mm across the cell
+    # boundary at x = 4 mm; C touches nothing
+    path = tmp_path / "g.dump"
+    with open(path, "w") as f:
+        f.write("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n5\nITEM: BOX BOUNDS mm mm mm\n0 1\n0 1\n0 1\n")
+        f.write("ITEM: ATOMS id x y z radius\n")
+        for row in [(1, 0.0, 0.0, 0.01), (2, 0.0019, 0.0, 0.01), (3, 0.0, 0.0, 0.05),
+                    (4, 0.0039, 0.0, 0.02), (5, 0.00585, 0.0, 0.02)]:
+            f.write("%d %.17g %.17g %.17g 0.001\n" % row)
+    over, mid = bed_overlaps.contacts(bed_motion.read_dump(path))
+    # overlaps exact to round-off of differences of numbers near 1e-3 (1e-18 m)
+    assert sorted(over) == pytest.approx([5e-5, 1e-4], abs=1e-15)
+    rows = bed_overlaps.band_overlaps(bed_motion.read_dump(path), [0, 0.1], [0, 0.015, 0.1])
+    assert [(r[4], r[5]) for r in rows] == [(1, pytest.approx(1e-4, abs=1e-15)), (1, pytest.approx(5e-5, abs=1e-15))]
