@@ -55,7 +55,7 @@ def band_motion(before, after, x_edges, z_edges):
     return rows
 
 
-def _edges(text):
+def parse_edges(text):
     edges = [float(v) for v in text.split(",")]
     if len(edges) < 2 or any(b <= a for a, b in zip(edges, edges[1:])):
         raise argparse.ArgumentTypeError(f"{text!r}: give two or more increasing values, comma-separated")
@@ -66,8 +66,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("before")
     ap.add_argument("after")
-    ap.add_argument("--x", type=_edges, default=None, help="x band edges (m); default: 5 bands over the grains")
-    ap.add_argument("--z", type=_edges, default=None, help="z band edges (m); default: 3 bands over the grains")
+    ap.add_argument("--x", type=parse_edges, default=None, help="x band edges (m); default: 5 bands over the grains")
+    ap.add_argument("--z", type=parse_edges, default=None, help="z band edges (m); default: 3 bands over the grains")
     args = ap.parse_args(argv)
     try:
         before, after = read_dump(args.before), read_dump(args.after)

@@ -14,7 +14,7 @@ import sys
 
 import numpy as np
 
-from analysis.bed_motion import _edges, read_dump
+from analysis.bed_motion import parse_edges, read_dump
 
 
 def contacts(dump, x_range=(-np.inf, np.inf)):
@@ -64,8 +64,8 @@ def band_overlaps(dump, x_edges, z_edges):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("dump")
-    ap.add_argument("--x", type=_edges, default=None, help="x band edges (m); default: one band over the grains")
-    ap.add_argument("--z", type=_edges, default=None, help="z band edges (m); default: 3 bands over the grains")
+    ap.add_argument("--x", type=parse_edges, default=None, help="x band edges (m); default: one band over the grains")
+    ap.add_argument("--z", type=parse_edges, default=None, help="z band edges (m); default: 3 bands over the grains")
     args = ap.parse_args(argv)
     try:
         dump = read_dump(args.dump)
