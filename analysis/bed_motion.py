@@ -15,24 +15,15 @@ import sys
 
 import numpy as np
 
+from analysis.readers import read_dump
 
-def read_dump(path):
-    """A LAMMPS text dump of one snapshot -> {column: array}, sorted by id."""
-    with open(path) as f:
-        lines = f.readlines()
-    try:
-        start = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
-    except StopIteration:
-        raise ValueError(f"{path}: no 'ITEM: ATOMS' line: not a LAMMPS dump") from None
-    columns = lines[start].split()[2:]
-    for need in ("id", "x", "z"):
-        if need not in columns:
-            raise ValueError(f"{path}: no column {need!r} (the dump has {' '.join(columns)})")
-    data = np.loadtxt(lines[start + 1:], ndmin=2)
-    if data.shape[0] == 0:
-        raise ValueError(f"{path}: no atoms")
-    order = np.argsort(data[:, columns.index("id")])
-    return {c: data[order, k] for k, c in enumerate(columns)}
+
+def bands(x, z, x_edges, z_edges):
+    """(x0, x1, z0, z1, mask) for each band of the x and z edges: mask picks the
+    points (x, z) inside it."""
+    for x0, x1 in zip(x_edges[:-1], x_edges[1:]):
+        for z0, z1 in zip(z_edges[:-1], z_edges[1:]):
+            yield x0, x1, z0, z1, (x >= x0) & (x < x1) & (z >= z0) & (z < z1)
 
 
 def band_motion(before, after, x_edges, z_edges):
@@ -44,14 +35,11 @@ def band_motion(before, after, x_edges, z_edges):
     dz = after["z"] - before["z"]
     dist = np.hypot(dx, dz)
     rows = []
-    for x0, x1 in zip(x_edges[:-1], x_edges[1:]):
-        for z0, z1 in zip(z_edges[:-1], z_edges[1:]):
-            m = ((before["x"] >= x0) & (before["x"] < x1)
-                 & (before["z"] >= z0) & (before["z"] < z1))
-            n = int(m.sum())
-            if n:
-                rows.append((x0, x1, z0, z1, n, dx[m].mean(), dz[m].mean(),
-                             float(np.median(dist[m])), dist[m].max()))
+    for x0, x1, z0, z1, m in bands(before["x"], before["z"], x_edges, z_edges):
+        n = int(m.sum())
+        if n:
+            rows.append((x0, x1, z0, z1, n, dx[m].mean(), dz[m].mean(),
+                         float(np.median(dist[m])), dist[m].max()))
     return rows
 
 

@@ -14,7 +14,29 @@ import sys
 
 import numpy as np
 
-from analysis.bed_motion import parse_edges, read_dump
+from analysis.bed_motion import bands, parse_edges
+from analysis.readers import read_dump
+
+
+def contact_pairs(pos, rad):
+    """(i, j, overlap) of every pair i < j of spheres (centres pos, an (n, 3) array,
+    radii rad) that overlap, found through cells of the largest diameter: a
+    contact's two spheres lie in neighbouring cells."""
+    size = 2 * rad.max()
+    cells = {}
+    for i, key in enumerate(map(tuple, np.floor(pos / size).astype(int))):
+        cells.setdefault(key, []).append(i)
+    found_i, found_j, found = [], [], []
+    for (cx, cy, cz), members in cells.items():
+        own = np.array(members)
+        near = np.array([j for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)
+                         for j in cells.get((cx + dx, cy + dy, cz + dz), ())])
+        dist = np.linalg.norm(pos[own, None, :] - pos[None, near, :], axis=2)
+        over = rad[own, None] + rad[None, near] - dist
+        # each pair once: the lower index holds it
+        a, b = np.nonzero((over > 0) & (own[:, None] < near[None, :]))
+        found_i.append(own[a]); found_j.append(near[b]); found.append(over[a, b])
+    return np.concatenate(found_i), np.concatenate(found_j), np.concatenate(found)
 
 
 def contacts(dump, x_range=(-np.inf, np.inf)):
@@ -28,23 +50,8 @@ def contacts(dump, x_range=(-np.inf, np.inf)):
     rad = dump["radius"][keep]
     if len(rad) < 2:
         return np.empty(0), np.empty((0, 3))
-    # cells of the largest diameter: a contact's two grains lie in neighbouring cells
-    size = 2 * rad.max()
-    cells = {}
-    for i, key in enumerate(map(tuple, np.floor(pos / size).astype(int))):
-        cells.setdefault(key, []).append(i)
-    overlaps, mids = [], []
-    for (cx, cy, cz), members in cells.items():
-        own = np.array(members)
-        near = np.array([j for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)
-                         for j in cells.get((cx + dx, cy + dy, cz + dz), ())])
-        dist = np.linalg.norm(pos[own, None, :] - pos[None, near, :], axis=2)
-        over = rad[own, None] + rad[None, near] - dist
-        # each pair once: the lower index holds it
-        i, j = np.nonzero((over > 0) & (own[:, None] < near[None, :]))
-        overlaps.append(over[i, j])
-        mids.append(0.5 * (pos[own[i]] + pos[near[j]]))
-    return np.concatenate(overlaps), np.concatenate(mids)
+    i, j, over = contact_pairs(pos, rad)
+    return over, 0.5 * (pos[i] + pos[j])
 
 
 def band_overlaps(dump, x_edges, z_edges):
@@ -52,12 +59,10 @@ def band_overlaps(dump, x_edges, z_edges):
     with contacts."""
     over, mid = contacts(dump, (x_edges[0] - 2 * dump["radius"].max(), x_edges[-1] + 2 * dump["radius"].max()))
     rows = []
-    for x0, x1 in zip(x_edges[:-1], x_edges[1:]):
-        for z0, z1 in zip(z_edges[:-1], z_edges[1:]):
-            m = (mid[:, 0] >= x0) & (mid[:, 0] < x1) & (mid[:, 2] >= z0) & (mid[:, 2] < z1)
-            if m.any():
-                rows.append((x0, x1, z0, z1, int(m.sum()), float(np.median(over[m])),
-                             float(np.quantile(over[m], 0.9))))
+    for x0, x1, z0, z1, m in bands(mid[:, 0], mid[:, 2], x_edges, z_edges):
+        if m.any():
+            rows.append((x0, x1, z0, z1, int(m.sum()), float(np.median(over[m])),
+                         float(np.quantile(over[m], 0.9))))
     return rows
 
 

@@ -1,5 +1,5 @@
 """Readers for what the decks write: release trajectories, bed/release
-summaries and LAMMPS log files. Each fails with a ValueError that names the
+summaries, LAMMPS log files and text dumps. Each fails with a ValueError that names the
 file and what is wrong with it."""
 import re
 
@@ -190,3 +190,22 @@ def last_error(path):
     with open(path, errors="replace") as f:
         errs = [line.strip() for line in f if line.startswith("ERROR")]
     return errs[-1] if errs else None
+
+
+def read_dump(path):
+    """A LAMMPS text dump of one snapshot -> {column: array}, sorted by id."""
+    with open(path) as f:
+        lines = f.readlines()
+    try:
+        start = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
+    except StopIteration:
+        raise ValueError(f"{path}: no 'ITEM: ATOMS' line: not a LAMMPS dump") from None
+    columns = lines[start].split()[2:]
+    for need in ("id", "x", "z"):
+        if need not in columns:
+            raise ValueError(f"{path}: no column {need!r} (the dump has {' '.join(columns)})")
+    data = np.loadtxt(lines[start + 1:], ndmin=2)
+    if data.shape[0] == 0:
+        raise ValueError(f"{path}: no atoms")
+    order = np.argsort(data[:, columns.index("id")])
+    return {c: data[order, k] for k, c in enumerate(columns)}

@@ -16,6 +16,8 @@ import sys
 
 import numpy as np
 
+from analysis.bed_overlaps import contact_pairs
+
 
 def read_dump(path):
     with open(path) as f:
@@ -51,23 +53,9 @@ def quality(data, width, gap):
     c = np.c_[x, y, z]
     sel = np.all((c > box[:, 0]) & (c < box[:, 1]), axis=1)
     phi_centres = np.sum(4.0 / 3.0 * np.pi * r[sel] ** 3) / np.prod(box[:, 1] - box[:, 0])
-    # overlaps on a cell grid of the largest diameter
-    cell = 2.0 * r.max()
-    keys = np.floor(np.c_[x, y, z] / cell).astype(int)
-    grid = {}
-    for i, k in enumerate(map(tuple, keys)):
-        grid.setdefault(k, []).append(i)
-    worst = 0.0
-    pts = np.c_[x, y, z]
-    for k, members in grid.items():
-        near = [j for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)
-                for j in grid.get((k[0] + dx, k[1] + dy, k[2] + dz), [])]
-        near = np.array(near)
-        for i in members:
-            d = np.linalg.norm(pts[near] - pts[i], axis=1)
-            ov = (r[near] + r[i] - d) / np.minimum(r[near], r[i])
-            ov[near == i] = 0.0
-            worst = max(worst, ov.max())
+    # the largest overlap relative to the smaller radius of its pair
+    i, j, over = contact_pairs(np.c_[x, y, z], r)
+    worst = float(np.max(over / np.minimum(r[i], r[j]), initial=0.0))
     return phi, phi_centres, worst, top
 
 

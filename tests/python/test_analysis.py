@@ -808,12 +808,13 @@ def test_sleep_bound_reads_the_sleepers_and_bounds_the_saving(tmp_path):
 
 # --- bed motion between two dumps --------------------------------------------
 
-def _write_dump(path, rows):
+def _write_dump(path, rows, columns="id x z"):
+    """A dump of ROWS (the COLUMNS, then radius 1 mm for every atom)."""
     with open(path, "w") as f:
         f.write("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n%d\n" % len(rows))
-        f.write("ITEM: BOX BOUNDS mm mm mm\n0 1\n0 1\n0 1\nITEM: ATOMS id x z radius\n")
+        f.write("ITEM: BOX BOUNDS mm mm mm\n0 1\n0 1\n0 1\nITEM: ATOMS %s radius\n" % columns)
         for r in rows:
-            f.write("%d %.17g %.17g 0.001\n" % r)
+            f.write(" ".join("%.17g" % v for v in r) + " 0.001\n")
 
 
 def test_bed_motion_bins_by_the_first_position_and_matches_ids(tmp_path):
@@ -847,12 +848,8 @@ def test_bed_overlaps_finds_each_contact_once_across_cells(tmp_path):
     # radius 1 mm (cells 2 mm): A-B overlap 0.1 mm; D-E 0.05 mm across the cell
     # boundary at x = 4 mm; C touches nothing
     path = tmp_path / "g.dump"
-    with open(path, "w") as f:
-        f.write("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n5\nITEM: BOX BOUNDS mm mm mm\n0 1\n0 1\n0 1\n")
-        f.write("ITEM: ATOMS id x y z radius\n")
-        for row in [(1, 0.0, 0.0, 0.01), (2, 0.0019, 0.0, 0.01), (3, 0.0, 0.0, 0.05),
-                    (4, 0.0039, 0.0, 0.02), (5, 0.00585, 0.0, 0.02)]:
-            f.write("%d %.17g %.17g %.17g 0.001\n" % row)
+    _write_dump(path, [(1, 0.0, 0.0, 0.01), (2, 0.0019, 0.0, 0.01), (3, 0.0, 0.0, 0.05),
+                       (4, 0.0039, 0.0, 0.02), (5, 0.00585, 0.0, 0.02)], columns="id x y z")
     over, mid = bed_overlaps.contacts(bed_motion.read_dump(path))
     # overlaps exact to round-off of differences of numbers near 1e-3 (1e-18 m)
     assert sorted(over) == pytest.approx([5e-5, 1e-4], abs=1e-15)
